@@ -16,8 +16,11 @@ import numpy as np
 import openmdao.api as om
 
 from fowt_mdo import mooring, statics
+from fowt_mdo.batching import unique_rows
 from fowt_mdo.constants import MOORING_TYPES
 
+#: inputs that make two rows the same statics problem
+_DESIGN_INPUTS = ("radius", "draft", "water_depth", "line_length", "line_angle", "f3")
 _STATES = (("surge", "m", 300.0), ("heave", "m", 50.0), ("pitch", "rad", 1.2))
 #: largest Newton step per iteration in surge [m], heave [m], pitch [rad]
 _MAX_STEP = np.array([20.0, 5.0, 0.1])
@@ -59,10 +62,16 @@ class StaticsComp(om.ImplicitComponent):
         return xi, res
 
     def solve_nonlinear(self, inputs, outputs):
-        """Batched Newton, per-design convergence and step limits."""
-        self.guess_nonlinear(inputs, outputs, None)
+        """Batched Newton, per-design convergence and step limits; rows of the same design
+        (other sea states) are solved once and copied."""
+        first, inverse = unique_rows(*(inputs[k] for k in _DESIGN_INPUTS))
+        self._guess(inputs, outputs, first)
+        self._newton(inputs, outputs, first)
+        for name, _, _ in _STATES:
+            outputs[name] = outputs[name][first][inverse]
+
+    def _newton(self, inputs, outputs, active):
         thrust, moment = inputs["thrust"][0], inputs["moment"][0]
-        active = np.arange(self.options["num_designs"])
         for _ in range(self.options["maxiter"]):
             xi, res = self._mooring(inputs, outputs, active)
             c = inputs["c_hydro"][active]
@@ -102,13 +111,13 @@ class StaticsComp(om.ImplicitComponent):
 
     def guess_nonlinear(self, inputs, outputs, residuals):
         """Start Newton from the linear offset with the zero-offset stiffness."""
-        n = self.options["num_designs"]
-        res = mooring.at_offset(
-            self.options["mooring"], radius=inputs["radius"], draft=inputs["draft"],
-            depth=inputs["water_depth"], angle_deg=inputs["line_angle"],
-            line_length=inputs["line_length"], offset=np.zeros((n, 6)))
+        self._guess(inputs, outputs, slice(None))
+
+    def _guess(self, inputs, outputs, sel):
+        zero = np.zeros_like(inputs["radius"])
+        _, res = self._mooring(inputs, {"surge": zero, "heave": zero, "pitch": zero}, sel)
         x0 = statics.linear_guess(stiffness0=np.nan_to_num(res["stiffness"]),
-                                  c_hydro=inputs["c_hydro"], thrust=inputs["thrust"][0],
+                                  c_hydro=inputs["c_hydro"][sel], thrust=inputs["thrust"][0],
                                   moment=inputs["moment"][0])
         for col, (name, _, bound) in enumerate(_STATES):
-            outputs[name] = np.clip(x0[:, col], -bound, bound)
+            outputs[name][sel] = np.clip(x0[:, col], -bound, bound)

@@ -41,6 +41,8 @@ log = logging.getLogger(__name__)
 
 INPUT_COLUMNS = ("radius_m", "draft_m", "water_depth_m", "mooring", "line_tension_t",
                  "line_angle_deg", "hs_m")
+#: columns that identify a design apart from its sea state (batching order)
+DESIGN_KEY = ("water_depth_m", "radius_m", "draft_m", "line_tension_t", "line_angle_deg")
 _NUMERIC = ("radius_m", "draft_m", "water_depth_m", "line_tension_t", "line_angle_deg", "hs_m")
 OUTPUT_COLUMNS = (
     "displacement_t", "steel_mass_t", "concrete_mass_t", "concrete_height_m", "cg_z_m",
@@ -125,24 +127,20 @@ def _set_up_problem(key):
     return prob
 
 
-def _run_batch(kind, rows: pd.DataFrame, model_options) -> dict:
-    n = len(rows)
+def _run_batch(kind, rows: dict, model_options) -> dict:
+    """Output columns of one batch: ``rows`` maps the numeric input columns to arrays."""
+    n = len(rows["radius_m"])
     prob = _set_up_problem(_options_key(kind, n, model_options))
-    prob.set_val("radius", rows["radius_m"].to_numpy(float), units="m")
-    prob.set_val("draft", rows["draft_m"].to_numpy(float), units="m")
-    prob.set_val("water_depth", rows["water_depth_m"].to_numpy(float), units="m")
-    prob.set_val("line_tension", rows["line_tension_t"].to_numpy(float) * _TF, units="N")
-    prob.set_val("line_angle", rows["line_angle_deg"].to_numpy(float), units="deg")
-    prob.set_val("hs", rows["hs_m"].to_numpy(float), units="m")
+    prob.set_val("radius", rows["radius_m"], units="m")
+    prob.set_val("draft", rows["draft_m"], units="m")
+    prob.set_val("water_depth", rows["water_depth_m"], units="m")
+    prob.set_val("line_tension", rows["line_tension_t"] * _TF, units="N")
+    prob.set_val("line_angle", rows["line_angle_deg"], units="deg")
+    prob.set_val("hs", rows["hs_m"], units="m")
     prob.run_model()
     notes = [" ; ".join(t for t in pair if t) for pair in
              zip(prob.get_val("mooring0.notes"), prob.get_val("mooring.notes"))]
     return output_columns(prob, notes=notes)
-
-
-def outputs_table(prob, kind, *, notes=None) -> pd.DataFrame:
-    """The output columns of a run problem, one row per design."""
-    return pd.DataFrame(output_columns(prob, notes=notes))
 
 
 def output_columns(prob, *, notes=None) -> dict:
@@ -182,15 +180,23 @@ def output_columns(prob, *, notes=None) -> dict:
     cols["acceptable"] = criteria.is_acceptable(margins, flags)
     cols["reason"] = [criteria.reason_text(m, f, details=[s] if s else ())
                       for m, f, s in zip(margins, flags, notes)]
-    return pd.DataFrame(cols)
+    return cols
 
 
-def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, **model_options) -> pd.DataFrame:
+def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
+                     **model_options) -> pd.DataFrame:
     """Evaluate every row of ``df``; returns pass-through columns, inputs and outputs.
 
     ``model_options`` go to :func:`fowt_mdo.model.build_problem` (``omega``,
     ``hydro_backend``, ``spectrum``, ``stability_convention``, ...). Bad rows are logged as
     warnings and returned with ``acceptable = False`` and ``reason = 'invalid input: ...'``.
+
+    Rows are batched design-major: within a mooring class they are ordered by hull and
+    mooring (stable), so the sea states of one design share a batch and its hydrodynamics
+    and statics are computed once (the model solves identical hulls and identical
+    Hs-independent rows once). The output keeps the input order. ``workers > 1`` spreads
+    the batches over that many processes (:mod:`fowt_mdo.workers`); the numbers are the
+    same as with one process.
     """
     missing = [c for c in INPUT_COLUMNS if c not in df.columns]
     if missing:
@@ -204,16 +210,26 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, **model_options
     out["acceptable"], out["reason"] = np.zeros(n, bool), np.full(n, "", dtype=object)
     for i, e in errors.items():
         out["reason"][i] = f"invalid input: {e.field}: {e.message}"
-    good = df.drop(index=list(errors))
-    kinds = good["mooring"].astype(str).str.strip().str.lower()
+    bad = np.zeros(n, bool)
+    bad[list(errors)] = True
+    kinds = df["mooring"].astype(str).str.strip().str.lower().to_numpy()
+    numbers = {c: pd.to_numeric(df[c], errors="coerce").to_numpy(float) for c in _NUMERIC}
+    tasks = []
     for kind in MOORING_TYPES:
-        rows = good[kinds == kind]
-        for start in range(0, len(rows), batch_size):
-            chunk = rows.iloc[start:start + batch_size]
-            res = _run_batch(kind, chunk, model_options)
-            idx = chunk.index.to_numpy()
-            for c, v in res.items():
-                out[c][idx] = v
+        rows = np.flatnonzero((kinds == kind) & ~bad)
+        rows = rows[np.lexsort([numbers[c][rows] for c in reversed(DESIGN_KEY)])]
+        for start in range(0, rows.size, batch_size):
+            idx = rows[start:start + batch_size]
+            tasks.append((kind, {c: v[idx] for c, v in numbers.items()}, idx))
+    if workers > 1 and len(tasks) > 1:
+        from fowt_mdo.workers import run_batches
+
+        results = run_batches(tasks, model_options, workers)
+    else:
+        results = (_run_batch(kind, chunk, model_options) for kind, chunk, _ in tasks)
+    for (_, _, idx), res in zip(tasks, results):
+        for c, v in res.items():
+            out[c][idx] = v
     extra = [c for c in df.columns if c not in INPUT_COLUMNS]
     return pd.concat([df[extra], df[list(INPUT_COLUMNS)], pd.DataFrame(out, index=df.index)],
                      axis=1)
