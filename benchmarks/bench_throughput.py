@@ -3,7 +3,8 @@
 1. Designs per second: ``evaluate_designs`` on random designs of each class across the
    thesis's design space (radius 4-22 m, volume 2000-15000 m^3, class pretension ranges),
    both sea states (each design evaluated at Hs 6 and 10 m, so a "design" here is two rows),
-   one process; median of ``--repeats`` runs after a warm-up.
+   in one process and with ``workers=2`` (two processes, :mod:`fowt_mdo.workers`); median
+   of ``--repeats`` runs after a warm-up, both measured in the same run.
 2. Peak memory of a 10 000-design sweep: the thesis grid of the TLP at 200 m, Hs 6 and
    10 m (2 x 5439 = 10 878 rows) through ``evaluate_designs`` in a fresh process; peak
    resident set size from ``getrusage``.
@@ -53,17 +54,18 @@ def random_designs(kind: str, n: int, seed: int = 0) -> pd.DataFrame:
     return pd.concat([base.assign(hs_m=hs) for hs in (6.0, 10.0)], ignore_index=True)
 
 
-def throughput(n: int, repeats: int) -> dict:
+def throughput(n: int, repeats: int, workers: int) -> dict:
+    """Designs per second of each class with ``workers`` processes (median of ``repeats``)."""
     from fowt_mdo.evaluate import evaluate_designs
 
     out = {}
     for kind in ("tlp", "slack", "taut"):
         rows = random_designs(kind, n)
-        evaluate_designs(rows.iloc[:64])  # warm-up: imports, caches
+        evaluate_designs(rows, workers=workers)  # warm-up: imports, set-up problems, pool
         times = []
         for _ in range(repeats):
             t = time.perf_counter()
-            evaluate_designs(rows)
+            evaluate_designs(rows, workers=workers)
             times.append(time.perf_counter() - t)
         out[kind] = n / statistics.median(times)
     return out
@@ -77,8 +79,12 @@ def main(argv=None):
     args = parser.parse_args(argv)
     print(f"load average {os.getloadavg()[0]:.1f}; {args.designs} designs per class, "
           f"both sea states, medians of {args.repeats}")
-    for kind, rate in throughput(args.designs, args.repeats).items():
-        print(f"  {kind:<6} {rate:8.0f} designs/s ({2 * rate:.0f} rows/s)")
+    rates = {w: throughput(args.designs, args.repeats, w) for w in (1, 2)}
+    for kind in rates[1]:
+        one, two = rates[1][kind], rates[2][kind]
+        print(f"  {kind:<6} one process {one:6.0f} designs/s ({2 * one:.0f} rows/s); "
+              f"workers=2 {two:6.0f} designs/s ({2 * two:.0f} rows/s), {two / one:.2f}x")
+    print(f"load average at the end {os.getloadavg()[0]:.1f}")
     if not args.no_sweep:
         proc = subprocess.run([sys.executable, "-c", SWEEP_CHILD], capture_output=True,
                               text=True, check=True)

@@ -243,7 +243,12 @@ def main(argv=None) -> int:
     parser.add_argument("--out", required=True, help="CSV to write")
     parser.add_argument("--backend", default="analytic", choices=("analytic", "bem"),
                         help="hydrodynamics backend")
+    parser.add_argument("--workers", type=int, default=1,
+                        help="processes to spread the batches over (default 1)")
     args = parser.parse_args(argv)
+    if args.workers < 1:
+        print(f"error: --workers must be at least 1, got {args.workers}", file=sys.stderr)
+        return 2
     logging.basicConfig(level=logging.WARNING, format="%(message)s")
     log.setLevel(logging.ERROR)  # bad rows are reported below, once, as errors
     try:
@@ -258,7 +263,7 @@ def main(argv=None) -> int:
     errors = validate_rows(df)
     for e in errors:
         print(f"error: {args.input}: {e}", file=sys.stderr)
-    result = evaluate_designs(df, hydro_backend=args.backend)
+    result = evaluate_designs(df, hydro_backend=args.backend, workers=args.workers)
     try:
         result.to_csv(args.out, index=False)
     except OSError as exc:

@@ -1,6 +1,9 @@
 """Design-major batching, rows of one design solved once, and worker processes: none of them
 may change a number. Each is checked against the plain evaluation it replaces."""
 
+import subprocess
+import sys
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -94,3 +97,17 @@ def test_unique_rows_reconstructs_every_row(pairs):
     np.testing.assert_array_equal(a[first][inverse], a)
     np.testing.assert_array_equal(b[first][inverse], b)
     assert len(first) == len({(x, tuple(y)) for x, y in zip(a, b)})
+
+
+def test_cli_workers(tmp_path):
+    src, out = tmp_path / "in.csv", tmp_path / "out.csv"
+    _designs().iloc[:6].to_csv(src, index=False)
+    bad = subprocess.run([sys.executable, "-m", "fowt_mdo.evaluate", str(src), "--out", str(out),
+                          "--workers", "0"], capture_output=True, text=True, timeout=300)
+    assert bad.returncode == 2 and not out.exists()
+    assert bad.stderr.strip().splitlines() == ["error: --workers must be at least 1, got 0"]
+    run = subprocess.run([sys.executable, "-m", "fowt_mdo.evaluate", str(src), "--out", str(out),
+                          "--workers", "2"], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 1 and "Traceback" not in run.stderr   # row 3 is bad input
+    res = pd.read_csv(out)
+    assert list(res.case) == list(range(6)) and np.isfinite(res.nacelle_rms_acc_g[0])
