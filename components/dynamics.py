@@ -4,6 +4,12 @@ import numpy as np
 import openmdao.api as om
 
 from fowt_mdo import dynamics, waves
+from fowt_mdo.batching import unique_rows
+
+#: every per-design input but the wave height: rows equal in these have the same RAOs
+_DESIGN_INPUTS = ("platform_mass_matrix", "added_mass", "damping", "excitation_re",
+                  "excitation_im", "c_hydro", "stiffness", "tension_sensitivity", "radius",
+                  "water_depth")
 
 
 class DynamicsComp(om.ExplicitComponent):
@@ -49,17 +55,22 @@ class DynamicsComp(om.ExplicitComponent):
         self.add_output("singular", shape=n, units=None, desc="1 where the EoM were singular")
 
     def compute(self, inputs, outputs):
+        """RAOs and natural frequencies once per distinct design (rows differing only in the
+        wave height share them), spectra and RMS values per row."""
         w = self.options["omega"]
-        mass = inputs["platform_mass_matrix"] + inputs["turbine_mass_matrix"][None]
-        stiff = inputs["c_hydro"] + inputs["stiffness"]
-        damp = inputs["damping"] + inputs["turbine_damping"][None, None]
-        exc = inputs["excitation_re"] + 1j * inputs["excitation_im"]
-        xi, singular = dynamics.raos(w, mass=mass, added_mass=inputs["added_mass"], damping=damp,
+        first, inverse = unique_rows(*(inputs[k] for k in _DESIGN_INPUTS))
+        u = {k: inputs[k][first] for k in _DESIGN_INPUTS}
+        mass = u["platform_mass_matrix"] + inputs["turbine_mass_matrix"][None]
+        stiff = u["c_hydro"] + u["stiffness"]
+        damp = u["damping"] + inputs["turbine_damping"][None, None]
+        exc = u["excitation_re"] + 1j * u["excitation_im"]
+        xi, singular = dynamics.raos(w, mass=mass, added_mass=u["added_mass"], damping=damp,
                                      stiffness=stiff, excitation=exc)
-        k = waves.wavenumber(w[None, :], inputs["water_depth"][:, None])
+        k = waves.wavenumber(w[None, :], u["water_depth"][:, None])
         der = dynamics.derived_raos(w, xi, hub_height=inputs["hub_height"][0],
-                                    radius=inputs["radius"], wavenumber=k,
-                                    tension_sensitivity=inputs["tension_sensitivity"])
+                                    radius=u["radius"], wavenumber=k,
+                                    tension_sensitivity=u["tension_sensitivity"])
+        xi, der = xi[inverse], {name: rao[inverse] for name, rao in der.items()}
         s = waves.spectrum(self.options["spectrum"], w[None, :], hs=inputs["hs"][:, None],
                            tp=self.options["tp"])
         outputs["rms_motion"] = dynamics.rms(w, xi, s)
@@ -68,6 +79,6 @@ class DynamicsComp(om.ExplicitComponent):
         outputs["tension_rms"] = dynamics.rms(w, der["tension"], s)
         outputs["free_surface_rms"] = dynamics.rms(w, der["free_surface"], s)
         outputs["natural_frequencies"] = dynamics.natural_frequencies(
-            w, mass=mass, added_mass=inputs["added_mass"], stiffness=stiff)
+            w, mass=mass, added_mass=u["added_mass"], stiffness=stiff)[inverse]
         outputs["rao_re"], outputs["rao_im"] = xi.real, xi.imag
-        outputs["singular"] = singular.astype(float)
+        outputs["singular"] = singular[inverse].astype(float)
