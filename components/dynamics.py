@@ -4,7 +4,7 @@ import numpy as np
 import openmdao.api as om
 
 from fowt_mdo import dynamics, waves
-from fowt_mdo.batching import unique_rows
+from fowt_mdo.batching import repeated_rows
 
 #: every per-design input but the wave height: rows equal in these have the same RAOs
 _DESIGN_INPUTS = ("platform_mass_matrix", "added_mass", "damping", "excitation_re",
@@ -58,7 +58,7 @@ class DynamicsComp(om.ExplicitComponent):
         """RAOs and natural frequencies once per distinct design (rows differing only in the
         wave height share them), spectra and RMS values per row."""
         w = self.options["omega"]
-        first, inverse = unique_rows(*(inputs[k] for k in _DESIGN_INPUTS))
+        first, inverse = repeated_rows(*(inputs[k] for k in _DESIGN_INPUTS))
         u = {k: inputs[k][first] for k in _DESIGN_INPUTS}
         mass = u["platform_mass_matrix"] + inputs["turbine_mass_matrix"][None]
         stiff = u["c_hydro"] + u["stiffness"]

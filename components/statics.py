@@ -16,7 +16,7 @@ import numpy as np
 import openmdao.api as om
 
 from fowt_mdo import mooring, statics
-from fowt_mdo.batching import unique_rows
+from fowt_mdo.batching import repeated_rows
 from fowt_mdo.constants import MOORING_TYPES
 
 #: inputs that make two rows the same statics problem
@@ -64,7 +64,7 @@ class StaticsComp(om.ImplicitComponent):
     def solve_nonlinear(self, inputs, outputs):
         """Batched Newton, per-design convergence and step limits; rows of the same design
         (other sea states) are solved once and copied."""
-        first, inverse = unique_rows(*(inputs[k] for k in _DESIGN_INPUTS))
+        first, inverse = repeated_rows(*(inputs[k] for k in _DESIGN_INPUTS))
         self._guess(inputs, outputs, first)
         self._newton(inputs, outputs, first)
         for name, _, _ in _STATES:

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fowt_mdo.batching import unique_rows
+from fowt_mdo.batching import repeated_rows
 from fowt_mdo.evaluate import evaluate_designs
 
 OMEGA = np.linspace(0.1, 3.5, 35)
@@ -89,14 +89,15 @@ def test_sea_states_of_one_design_share_statics_but_not_responses(reference):
 
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 3), st.integers(0, 2)), min_size=1, max_size=30))
-def test_unique_rows_reconstructs_every_row(pairs):
+def test_repeated_rows_reconstructs_every_row(pairs):
     a = np.array([p[0] for p in pairs], float)
     b = np.array([[p[1], -p[1]] for p in pairs], float)
-    first, inverse = unique_rows(a, b)
-    assert np.all(np.diff(first) > 0)                       # first occurrences, row order
+    first, inverse = repeated_rows(a, b)
+    assert np.all(np.diff(first) > 0) and np.all(np.diff(inverse) >= 0)
     np.testing.assert_array_equal(a[first][inverse], a)
     np.testing.assert_array_equal(b[first][inverse], b)
-    assert len(first) == len({(x, tuple(y)) for x, y in zip(a, b)})
+    runs = sum(1 for i, p in enumerate(pairs) if i == 0 or p != pairs[i - 1])
+    assert len(first) == runs
 
 
 def test_cli_workers(tmp_path):

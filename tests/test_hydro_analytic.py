@@ -400,3 +400,24 @@ def test_batch_coefficients_uses_the_batched_solver_and_keeps_validation():
         for ref, got in ((c.added_mass, A[i]), (c.radiation_damping, B[i]),
                          (c.excitation_force, X[i])):
             assert np.all(np.abs(got - ref) <= BATCH_RTOL * np.abs(ref).max(axis=0))
+
+
+@pytest.mark.skipif(analytic_batch.kernels is None, reason="numba not installed")
+def test_compiled_section_grams_equal_the_numpy_path():
+    """The numba kernel (analytic_batch._section_grams) against the numpy blocks, every
+    section at both depths, extreme hulls and one below the fitted K_1/K_0 octaves (radius
+    1e-5 of the depth: scipy's ratios passed in): the same sums to rounding (measured 1.6e-15
+    of each matrix's largest entry, the far tail's 592-mode sums)."""
+    nu = np.linspace(0.05, 4.0, 80) ** 2 / G
+    for h, hulls in ((200.0, [(22.0, 4.0), (4.5, 50.0), (4.0, 2.0), (22.0, 50.0), (0.002, 5.0)]),
+                     (60.0, [(22.0, 2.0), (10.0, 20.0), (4.0, 50.0)])):
+        opts = analytic.series_options(nu.max(), h)
+        tab = analytic_batch._depth_tables(nu, h, opts)
+        a, s = np.array(hulls).T
+        s = h - s
+        for i, sec in enumerate(tab.sections):
+            got = analytic_batch._section_grams(tab, sec, a, s, tail=i == 2)
+            ref = analytic_batch._section_grams_numpy(tab, sec, a, s, tail=i == 2)
+            for g, r in zip(got, ref):
+                scale = np.abs(r).max(axis=(-1, -2), keepdims=True)
+                assert np.all(np.abs(g - r) <= 1e-14 * scale)

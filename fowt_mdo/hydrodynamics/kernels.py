@@ -1,0 +1,245 @@
+"""Compiled (numba) kernel of the batched cylinder solver: the outer Gram sums of one section.
+
+The numpy :func:`.analytic_batch._section_grams_numpy` spends ~2 ms of the ~3.2 ms per hull
+(300 hulls, 80 frequencies, 200 m) in about forty numpy passes over blocks of (hull, row,
+mode) points: the edge transforms of ``k_n s`` (:mod:`.bessel_batch`), the side-wall
+integrals, ``K_1/K_0`` of ``k_n a``, the weights ``1/R_n'`` and the Gram products.
+:func:`section_grams` does all of it per mode over blocks of :data:`LANES` (hull, row) lanes,
+with the same formulas in the same operation order as the numpy code (no fast-math: no
+contraction to FMA, no reassociation):
+
+- Hankel's expansion (``x >= 12``) with the truncations of :func:`.bessel_batch._hankel_start`
+  and the upward recurrence of :func:`.bessel_batch.cosine_transform`; the power-series values
+  (``x < 12``, a few modes per row) are computed beforehand by
+  :func:`.bessel_batch.series_transform` and written over them, as in the numpy code;
+- ``sin x, cos x`` by the Cody-Waite reduction and fdlibm kernels of :func:`.bessel_batch.sincos`
+  (bit for bit);
+- ``K_1/K_0`` from the fitted pieces of :func:`.bessel_batch._fitted_ratio` below 15 (``frexp``
+  from the bits) and the ratio of the asymptotic series above; below the fitted octaves
+  (``k_n a < 2^-13``: a radius below ~1e-4 of the depth) the caller passes scipy's values;
+- the Gram sums ``sum_n (b_n w_n) b_n^T`` accumulated in mode order (BLAS summed in its own
+  order: the Gram matrices differ by ~2e-16 of their largest entry, the far tail's 592-mode
+  sums by ~1.6e-15), only the upper triangle, mirrored (symmetric in exact arithmetic); the
+  far-tail remainder of :func:`.analytic._gram_with_remainder` in the same pass.
+
+Measured (2-core AMD EPYC, znver1): 205 ns per point against ~300 ns in numpy; the solve
+went from 3.2 to 2.7 ms per hull (300 hulls) and, with the cached depth tables, from 10 to
+6.6 ms for one hull. LLVM vectorises few of the lane loops (gathers of the section tables
+and the alias checks between the work rows defeat it), and the Gram accumulation through
+memory costs ~50 ns a point: register-blocked accumulation and pre-gathered lane tables are
+the next steps. Every lane is computed alone, so the results do not depend on the chunking
+or order of the hulls. ``cache=True`` stores the compiled code in ``__pycache__``: the first
+call in a new environment compiles it (6.4 s measured), later processes load it (the first
+solve of a process 0.55 s, most of it loading).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from fowt_mdo.hydrodynamics import bessel_batch as bb
+
+_SIN = np.array(bb._SIN_KERNEL)
+_COS = np.array(bb._COS_KERNEL)
+_TWO_OVER_PI = 2.0 / np.pi
+_PIO2_HI, _PIO2_LO = bb._PIO2_HI, bb._PIO2_LO
+_OCT_LO, _OCT_HI = bb._FIT_OCTAVES
+_PIECES = bb._FIT_PIECES
+_MANTISSA = np.int64(0x000FFFFFFFFFFFFF)
+_HALF_EXPONENT = np.int64(1022 << 52)
+#: (hull, row) lanes processed together: the loops over lanes are what the compiler
+#: vectorises, and the Gram accumulators of a block (~70 kB with the remainder) stay in L2
+LANES = 32
+
+
+@njit(cache=True, inline="always")
+def _horner(c, t):
+    """``bessel_batch._horner`` for a 1-D array of coefficients, highest power first."""
+    total = c[0] * t
+    total += c[1]
+    for i in range(2, c.size):
+        total *= t
+        total += c[i]
+    return total
+
+
+@njit(cache=True, inline="always")
+def _sincos(x):
+    """:func:`.bessel_batch.sincos` of one value (the quadrant kept as a float, so that the
+    loop vectorises; the same values bit for bit)."""
+    n = np.rint(x * _TWO_OVER_PI)
+    r = x - n * _PIO2_HI
+    r -= n * _PIO2_LO
+    z = r * r
+    s = _horner(_SIN, z) * z * r + r
+    c = _horner(_COS, z) * (z * z) - 0.5 * z + 1.0
+    q = n - 4.0 * np.floor(n * 0.25)
+    odd = (q == 1.0) | (q == 3.0)
+    sin_x = c if odd else s
+    cos_x = s if odd else c
+    return (sin_x * (-1.0 if q >= 2.0 else 1.0),
+            cos_x * (-1.0 if (q == 1.0) | (q == 2.0) else 1.0))
+
+
+@njit(cache=True)
+def _points(m, l0, n, lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, sin_h, cos_h,
+            amplitude, counts, lams, pref, hankel, phase, ratio_table, ratio_num, ratio_den,
+            ratio_given, modes, work, bits, v, w):
+    """Mode vectors ``v`` (P+2, lanes) and weights ``1/R'`` ``w`` (2, lanes) of mode ``m`` of
+    the ``n`` lanes from ``l0``: Hankel's values everywhere (the caller writes the power-series
+    ones); ``work`` (6, lanes) and ``bits`` (2, lanes, int64) scratch."""
+    n_p = pref.size
+    xa, sin_x, cos_x, inv_x, j_prev, j_cur = work[0], work[1], work[2], work[3], work[4], work[5]
+    for j in range(n):
+        lane = l0 + j
+        pt = lane_base[lane] + m
+        x = lane_s[lane] * k[pt]
+        xa[j] = lane_a[lane] * k[pt]
+        sin_x[j], cos_x[j] = _sincos(x)
+        inv_x[j] = min(inv_k[pt] / lane_s[lane], 1.0 / 12.0)
+    col = 0
+    for f in range(2):
+        h0, h1 = hankel[f, 0], hankel[f, 1]
+        cp, sp = phase[f, 0], phase[f, 1]
+        for j in range(n):
+            lane = l0 + j
+            pt = lane_base[lane] + m
+            y = 0.125 * inv_x[j]
+            yy = y * y
+            y3 = yy * yy * yy if lane_s[lane] * k[pt] < 60.0 else 0.0
+            p0 = (h0[4] * yy + h0[2]) * yy + h0[0] + y3 * (h0[6] + h0[8] * yy)
+            q0 = ((h0[5] * yy + h0[3]) * yy + h0[1] + y3 * (h0[7] + h0[9] * yy)) * y
+            p1 = (h1[4] * yy + h1[2]) * yy + h1[0] + y3 * (h1[6] + h1[8] * yy)
+            q1 = ((h1[5] * yy + h1[3]) * yy + h1[1] + y3 * (h1[7] + h1[9] * yy)) * y
+            cos_chi = cos_x[j] * cp + sin_x[j] * sp
+            sin_chi = sin_x[j] * cp - cos_x[j] * sp
+            amp = amplitude[f, pt] * lane_pow[f, lane]
+            j_prev[j] = (p0 * cos_chi - q0 * sin_chi) * amp
+            j_cur[j] = (p1 * sin_chi + q1 * cos_chi) * amp
+            v[col, j] = j_prev[j] * pref[col]
+        mu = lams[f] + 1.0
+        for p in range(1, counts[f]):
+            for _ in range(2):               # J_{mu+1} = 2 mu / x J_mu - J_{mu-1}
+                two_mu = 2.0 * mu
+                for j in range(n):
+                    nxt = two_mu * inv_x[j] * j_cur[j] - j_prev[j]
+                    j_prev[j] = j_cur[j]
+                    j_cur[j] = nxt
+                mu += 1.0
+            pf = pref[col + p]
+            for j in range(n):
+                v[col + p, j] = j_prev[j] * pf
+        col += counts[f]
+    for j in range(n):                       # side-wall integrals
+        lane = l0 + j
+        pt = lane_base[lane] + m
+        cc, ik = c[pt], inv_k[pt]
+        v[n_p, j] = cc * (sin_h[pt] - sin_x[j]) * ik
+        v[n_p + 1, j] = cc * ((lane_gap[lane] * sin_x[j] + (cos_h[pt] - cos_x[j]) * ik) * ik)
+    x_bits = xa.view(np.int64)               # K_1/K_0 of k a, frexp from the bits
+    m_bits = bits[0]
+    for j in range(n):
+        m_bits[j] = (x_bits[j] & _MANTISSA) | _HALF_EXPONENT
+    mantissa = m_bits.view(np.float64)
+    for j in range(n):
+        exponent = ((x_bits[j] >> 52) & 0x7FF) - 1022
+        u = (mantissa[j] - 0.5) * (2 * _PIECES)
+        iu = np.int64(u)
+        piece = min(max(exponent - _OCT_LO, 0), _OCT_HI - _OCT_LO) * _PIECES + iu
+        ratio = _horner(ratio_table[piece], 2.0 * (u - iu) - 1.0)
+        x = xa[j]
+        if x >= 15.0:
+            inv = 1.0 / x
+            ratio = _horner(ratio_num, inv) / _horner(ratio_den, inv)
+        w[0, j] = ratio
+    if ratio_given.size:                     # arguments below the fitted octaves
+        for j in range(n):
+            w[0, j] = ratio_given[(l0 + j) * modes + m]
+    for j in range(n):
+        lane = l0 + j
+        ratio = w[0, j]
+        w[0, j] = lane_a[lane] / (-xa[j] * ratio)
+        w[1, j] = lane_a[lane] / (-xa[j] / ratio - 1.0)
+
+
+@njit(cache=True)
+def section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, sin_h, cos_h,
+                  amplitude, modes, counts, lams, pref, hankel, phase, series_index,
+                  series_values, lane_series, ratio_table, ratio_num, ratio_den, ratio_given,
+                  tail_start, tail_pow, tail_pow_win, tail_zeta, g0, g1):
+    """Gram sums of one section, written to ``g0`` (lanes, P, P) and ``g1`` (lanes, P+2, P+2);
+    see :func:`.analytic_batch._section_grams`.
+
+    A lane is a (hull, row) pair, ``lane = hull * rows + row``: ``lane_a, lane_s, lane_gap``
+    its radius, gap and ``h - s``, ``lane_pow`` (2, lanes) ``s^(1/2 - lam)``, ``lane_base`` the
+    row's first point in the section tables ``k, inv_k, c, sin_h, cos_h`` (rows * modes,) and
+    ``amplitude`` (2, rows * modes); ``counts``, ``lams`` functions per family and their
+    ``lam``, ``pref`` (P,) transform prefactors; ``hankel`` (2, 2, 10) signed Hankel
+    coefficients of orders ``lam, lam + 1``, ``phase`` (2, 2) ``cos, sin`` of their phase;
+    ``series_index`` (sorted flat point indices ``lane * modes + mode``), ``series_values``
+    (P, n) the power-series transforms and ``lane_series`` each lane's first entry in them;
+    ``ratio_*`` the ``K_1/K_0`` tables, ``ratio_given`` (lanes * modes,) its values if the
+    section has arguments below the fitted octaves, else empty; ``tail_start < 0`` for no
+    remainder, else the window's first mode, ``tail_pow`` (P+2, n_win) ``n^decay``,
+    ``tail_pow_win`` the same times ``n``, ``tail_zeta`` (P+2, P+2).
+    """
+    n_lanes = lane_a.size
+    n_p = pref.size
+    n_k = n_p + 2
+    n_win = tail_pow.shape[1]
+    v = np.empty((n_k, LANES))
+    w = np.empty((2, LANES))
+    lt = np.empty((n_k + n_p, LANES))        # v w_0 (P rows), v w_1 (P+2 rows)
+    rt = np.empty((n_k, LANES))
+    work = np.empty((6, LANES))
+    bits = np.empty((2, LANES), np.int64)
+    acc = np.empty((2, n_k, n_k, LANES))
+    rem = np.empty((2, n_k, n_k, LANES))
+    ptr = lane_series.copy()
+    for l0 in range(0, n_lanes, LANES):
+        n = min(LANES, n_lanes - l0)
+        acc[:] = 0.0
+        rem[:] = 0.0
+        for m in range(modes):
+            _points(m, l0, n, lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c,
+                    sin_h, cos_h, amplitude, counts, lams, pref, hankel, phase, ratio_table,
+                    ratio_num, ratio_den, ratio_given, modes, work, bits, v, w)
+            for j in range(n):               # power-series values (k s < 12)
+                lane = l0 + j
+                if ptr[lane] < series_index.size and series_index[ptr[lane]] == lane * modes + m:
+                    for p in range(n_p):
+                        v[p, j] = series_values[p, ptr[lane]]
+                    ptr[lane] += 1
+            for p in range(n_k):
+                for j in range(n):
+                    lt[n_p + p, j] = v[p, j] * w[1, j]
+                if p < n_p:
+                    for j in range(n):
+                        lt[p, j] = v[p, j] * w[0, j]
+            for fam, off, size in ((0, 0, n_p), (1, n_p, n_k)):
+                for p in range(size):
+                    for q in range(p, size):
+                        for j in range(n):
+                            acc[fam, p, q, j] += lt[off + p, j] * v[q, j]
+            t = m - tail_start
+            if tail_start >= 0 and t >= 0:   # remainder window
+                for p in range(n_k):
+                    tp = tail_pow[p, t]
+                    for j in range(n):
+                        rt[p, j] = v[p, j] * tp
+                for fam, off, size in ((0, 0, n_p), (1, n_p, n_k)):
+                    for p in range(size):
+                        tw = tail_pow_win[p, t]
+                        for q in range(p, size):
+                            for j in range(n):
+                                rem[fam, p, q, j] += lt[off + p, j] * tw * rt[q, j]
+        for fam, size, g in ((0, n_p, g0), (1, n_k, g1)):
+            for p in range(size):
+                for q in range(p, size):
+                    for j in range(n):
+                        total = acc[fam, p, q, j]
+                        if tail_start >= 0:
+                            total += rem[fam, p, q, j] / n_win * tail_zeta[p, q]
+                        g[l0 + j, p, q] = total
+                        g[l0 + j, q, p] = total
