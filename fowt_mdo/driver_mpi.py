@@ -100,7 +100,7 @@ class Ranks:
 
         Returns
         -------
-        list of fowt_mdo.driver.ModelRun
+        list of fowt_mdo.driver_common.ModelRun
             Every rank's runs, in case order.
         """
         comm = self.comm
@@ -187,7 +187,7 @@ def record_run(driver, run) -> None:
     Parameters
     ----------
     driver : fowt_mdo.driver.NSGA2Driver
-    run : fowt_mdo.driver.ModelRun
+    run : fowt_mdo.driver_common.ModelRun
     """
     ctx = driver.case_context
     ctx.case_ids, ctx.error, ctx.eval_seconds = run.ids, run.error, run.seconds

@@ -2,8 +2,10 @@
 
 ``python -m fowt_mdo.evaluate IN.csv --out OUT.csv`` (also ``fowt-evaluate``) and
 :func:`evaluate_designs` run each row through :class:`fowt_mdo.components.group.FOWTGroup`.
-Rows are grouped by mooring class and evaluated in batches (one ``run_model`` per batch),
-the same physics as one-by-one.
+Rows are grouped by mooring class, ordered design-major (the sea states of a design next to
+each other, so its hydrodynamics, statics and RAOs are computed once) and evaluated in
+batches (one ``run_model`` per batch), optionally in several worker processes
+(``--workers``): the same physics as one-by-one.
 
 Input columns: ``radius_m, draft_m, water_depth_m, mooring, line_tension_t, line_angle_deg,
 hs_m``; any other column (e.g. ``case``) is passed through, first. A row with bad input

@@ -5,7 +5,7 @@
 :class:`fowt_mdo.driver.NSGA2Driver`: ``num_designs`` designs per ``run_model`` (a short
 last batch is padded with copies of its last design, which are neither returned nor
 recorded), a ``case_context`` for the recorders, and after every batch a
-:class:`fowt_mdo.driver.GenerationReport` handed to each recorder's ``commit_generation``
+:class:`fowt_mdo.driver_common.GenerationReport` handed to each recorder's ``commit_generation``
 and to the listeners. So an :class:`fowt_mdo.recorders.HDF5Recorder` writes a sweep in the
 very format of an NSGA-II run and :func:`fowt_mdo.recorders.read_run` reads it back:
 
@@ -33,7 +33,7 @@ import time
 import numpy as np
 from openmdao.core.driver import Driver, RecordingDebugging
 
-from fowt_mdo.driver import CaseContext, GenerationReport, declare_supports, notify
+from fowt_mdo.driver_common import CaseContext, GenerationReport, declare_supports, notify
 from fowt_mdo.pareto import non_dominated
 
 logger = logging.getLogger(__name__)
