@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 
 from fowt_mdo.constants import RHO_WATER, G
-from fowt_mdo.hydrodynamics import bem, cylinder_coefficients
+from fowt_mdo.hydrodynamics import bem, bem_cache, cylinder_coefficients
 
 DATA = Path(__file__).resolve().parent / "data"
 REFERENCE_HULLS = {"barge": (22.0, 4.0, 200.0), "example": (10.0, 29.125, 200.0),
@@ -189,7 +189,7 @@ def test_cache_stores_key_as_attributes(tmp_path):
     key = bem.cache_key(*QUICK, np.array([0.4, 1.2]), rho=RHO_WATER, g=G,
                         resolution=QUICK_PANEL)
     with h5py.File(path, "r") as f:
-        grp = f[bem.cache_group_name(key)]
+        grp = f[bem_cache.cache_group_name(key)]
         assert grp.attrs["radius"] == QUICK[0] and grp.attrs["depth"] == QUICK[2]
         assert grp.attrs["capytaine_version"] == bem._capytaine().__version__
         assert bool(grp.attrs["complete"])
@@ -225,8 +225,8 @@ def test_corrupt_cache_is_bypassed_with_warning(tmp_path, caplog):
 
 def test_default_cache_path_from_environment(tmp_path, monkeypatch):
     path = tmp_path / "sub" / "env_cache.h5"
-    monkeypatch.setenv(bem.CACHE_ENV_VAR, str(path))
-    assert bem.default_cache_path() == path
+    monkeypatch.setenv(bem_cache.CACHE_ENV_VAR, str(path))
+    assert bem_cache.default_cache_path() == path
     quick_solve(None)
     assert path.exists()
 

@@ -85,10 +85,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import hashlib
-import json
 import logging
-import os
 import time
 from pathlib import Path
 
@@ -96,6 +93,7 @@ import numpy as np
 
 from fowt_mdo.constants import RHO_WATER, G
 from fowt_mdo.hydrodynamics import check_hull
+from fowt_mdo.hydrodynamics.bem_cache import default_cache_path, read_cache, write_cache
 
 LOG = logging.getLogger(__name__)
 
@@ -110,8 +108,6 @@ MIN_AZIMUTHAL_LENGTH = 100.0
 WATERLINE_FRACTION, WATERLINE_GROWTH = 0.3, 1.2
 #: Capytaine dof names in this project's order
 DOF_NAMES = ("Surge", "Sway", "Heave", "Roll", "Pitch", "Yaw")
-#: environment variable overriding the default cache file
-CACHE_ENV_VAR = "FOWT_MDO_BEM_CACHE"
 #: version of the cached data's layout and of the mesh builder (part of the cache key)
 CACHE_FORMAT = "fowt_mdo-bem-2"
 #: smallest k h accepted: Capytaine 3.0's Prony decomposition of the finite-depth Green
@@ -394,14 +390,6 @@ def _check_frequencies(omega, depth, g):
                          f"finite-depth Green function)")
 
 
-def default_cache_path() -> Path:
-    """``$FOWT_MDO_BEM_CACHE`` if set, else ``~/.cache/fowt_mdo/bem_cache.h5``."""
-    env = os.environ.get(CACHE_ENV_VAR)
-    if env:
-        return Path(env).expanduser()
-    return Path.home() / ".cache" / "fowt_mdo" / "bem_cache.h5"
-
-
 def cache_key(radius, draft, depth, omega, *, rho, g, resolution) -> dict:
     """Everything the result depends on, as JSON-able values (floats as exact reprs)."""
     lay = mesh_layout(radius=radius, draft=draft, resolution=resolution)
@@ -411,77 +399,6 @@ def cache_key(radius, draft, depth, omega, *, rho, g, resolution) -> dict:
             "n_theta": lay["n_theta"], "n_r": lay["n_r"], "n_z": lay["n_z"],
             "waterline_fraction": WATERLINE_FRACTION, "waterline_growth": WATERLINE_GROWTH,
             "capytaine_version": _capytaine().__version__, "format": CACHE_FORMAT}
-
-
-def cache_group_name(key: dict) -> str:
-    """SHA-256 (hex) of the canonical JSON of a cache key: the HDF5 group name."""
-    text = json.dumps(key, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()
-
-
-def _key_matches(group, key) -> bool:
-    """True when the group is complete and its attributes equal the key."""
-    if not bool(group.attrs.get("complete", False)):
-        return False
-    stored = np.asarray(group["omega"][()], dtype=float)
-    if stored.shape != (len(key["omega"]),) or not np.array_equal(stored, key["omega"]):
-        return False
-    return all(name in group.attrs and group.attrs[name] == value
-               for name, value in key.items() if name != "omega")
-
-
-def read_cache(path, key):
-    """Cached (A, B, X) for a key, or None (missing, incomplete or unreadable file)."""
-    import h5py
-
-    path = Path(path)
-    if not path.exists():
-        return None
-    name = cache_group_name(key)
-    try:
-        with h5py.File(path, "r") as f:
-            if name not in f or not _key_matches(f[name], key):
-                return None
-            grp = f[name]
-            return (np.array(grp["added_mass"]), np.array(grp["radiation_damping"]),
-                    np.array(grp["excitation_force"]))
-    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as err:
-        LOG.warning("BEM cache %s is unreadable (%s: %s); ignoring it and recomputing. "
-                    "Delete the file to rebuild the cache.", path, type(err).__name__, err)
-        return None
-
-
-def write_cache(path, key, a, b, x) -> bool:
-    """Store one result: append mode, whole group written, then marked complete and flushed.
-
-    Returns False (after a logging warning) when the file cannot be written.
-    """
-    import h5py
-
-    path = Path(path)
-    name = cache_group_name(key)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with h5py.File(path, "a") as f:
-            if name in f:
-                del f[name]
-            grp = f.create_group(name)
-            grp.create_dataset("omega", data=np.asarray(key["omega"], dtype=float))
-            grp.create_dataset("added_mass", data=a)
-            grp.create_dataset("radiation_damping", data=b)
-            grp.create_dataset("excitation_force", data=x)
-            for attr, value in key.items():
-                if attr != "omega":
-                    grp.attrs[attr] = value
-            grp.attrs["created"] = time.strftime("%Y-%m-%dT%H:%M:%S")
-            f.flush()
-            grp.attrs["complete"] = True
-            f.flush()
-        return True
-    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as err:
-        LOG.warning("BEM cache %s could not be written (%s: %s); result not cached.",
-                    path, type(err).__name__, err)
-        return False
 
 
 def solve(radius, draft, depth, omega, *, rho=RHO_WATER, g=G, resolution="fine",
@@ -503,7 +420,7 @@ def solve(radius, draft, depth, omega, *, rho=RHO_WATER, g=G, resolution="fine",
     resolution : {"coarse", "fine", "finer", "finest"} or float
         mesh preset, or target panel size [m].
     cache : path-like, None or False
-        HDF5 cache file; None for :func:`default_cache_path`, False for no cache.
+        HDF5 cache file; None for :func:`.bem_cache.default_cache_path`, False for no cache.
 
     Returns
     -------
