@@ -421,3 +421,33 @@ def test_compiled_section_grams_equal_the_numpy_path():
             for g, r in zip(got, ref):
                 scale = np.abs(r).max(axis=(-1, -2), keepdims=True)
                 assert np.all(np.abs(g - r) <= 1e-14 * scale)
+
+
+def test_compiled_galerkin_solves_equal_lapack_and_fall_back():
+    """linalg_batch.solve_galerkin (compiled LU, R assembled inside) against numpy's LAPACK
+    solves with the Sherman-Morrison update, on random negative definite systems of the
+    solver's shape (broadcast right-hand sides, strided u); a NaN system goes to LAPACK."""
+    from fowt_mdo.hydrodynamics import linalg_batch
+
+    rng = np.random.default_rng(1)
+    nc, nw, n, k = 3, 5, 10, 12
+    m = rng.standard_normal((nc, nw, k, k))
+    outer = -(m @ np.swapaxes(m, -1, -2)) - k * np.eye(k)
+    e = rng.standard_normal((nc, k + 1, k + 1))
+    inner = 0.1 * e @ np.swapaxes(e, -1, -2)
+    b0 = rng.standard_normal((nc, nw, n + 2))
+    u = b0[..., :n]
+    coef, gamma = -rng.random((nc, nw)), -rng.random((nc, nw))
+    cols = rng.standard_normal((nc, 1, n, 2))
+    outer[1, 2, 0, 0] = np.nan
+    with np.errstate(invalid="ignore"):
+        x, x_u = linalg_batch.solve_galerkin(outer, inner, coef, gamma, u, cols)
+    real = (outer[..., :n, :n] + coef[..., None, None] * u[..., :, None] * u[..., None, :]) \
+        - inner[:, None, :n, :n]
+    with np.errstate(invalid="ignore"):
+        ref_x, ref_u = linalg_batch.solve_rank_one_update(real, gamma, u, cols)
+    bad = np.zeros((nc, nw), bool)
+    bad[1, 2] = True
+    assert np.all(np.isnan(x[bad])) and np.all(np.isnan(x_u[bad]))
+    assert np.allclose(x[~bad], ref_x[~bad], rtol=0, atol=1e-13 * np.abs(ref_x[~bad]).max())
+    assert np.allclose(x_u[~bad], ref_u[~bad], rtol=0, atol=1e-13 * np.abs(ref_u[~bad]).max())

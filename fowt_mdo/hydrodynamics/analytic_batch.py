@@ -13,15 +13,20 @@ leading hull axis:
   (head: every frequency; near and far tails: Chebyshev nodes in ``nu``) in blocks of
   :data:`BLOCK_POINTS`: the edge transforms of ``k_n s``, the ``K_m`` ratios of ``k_n a``
   (:mod:`.bessel_batch`) and the block's Gram sums, so no array of all points is formed;
-  with numba installed, one compiled loop over the points does all of it
-  (:mod:`.kernels`: 2.7 instead of 3.2 ms per hull for 300 hulls at 80 frequencies);
+  one compiled loop over the points does all of it (:mod:`.kernels`; the numpy version
+  :func:`_section_grams_numpy` is kept as its tested reference);
 - the depth tables are cached on (frequency grid, depth, options): ~3 ms a call, a third of
   a single-hull solve;
 - the Galerkin systems of all (hull, frequency) pairs of a chunk are solved together:
   their matrix is ``R + i gamma u u^T``, ``R`` real (outer minus inner Gram), the rank-one
-  imaginary part from the propagating mode, so real LAPACK solves and the Sherman-Morrison
-  formula replace complex ones (:mod:`.linalg_batch`); the heave system's constant inner
-  mode is eliminated as a bordered block.
+  imaginary part from the propagating mode, so real solves and the Sherman-Morrison
+  formula replace complex ones, in one compiled loop that also assembles ``R``
+  (:func:`.linalg_batch.solve_galerkin`); the heave system's constant inner mode is
+  eliminated as a bordered block.
+
+Measured (300 hulls, 80 frequencies, 200 m, 2-core AMD EPYC): 2.6 ms CPU per hull before the
+compiled solves and Gram passes (:mod:`.kernels`: 0.36 s of the 0.64 s, the solves 0.065 s),
+~2.3 ms after; one hull 6.6 -> 5.9 ms (the machine shared, +-5 %).
 
 Agreement with :func:`.analytic.solve`: the Galerkin systems have condition numbers ~1e12,
 and ``solve`` itself moves by up to ~8e-9 of a coefficient's band maximum when the radius
@@ -42,7 +47,7 @@ from functools import lru_cache
 import numpy as np
 from scipy import special
 
-from fowt_mdo.hydrodynamics import bessel_batch, edge, eigen
+from fowt_mdo.hydrodynamics import bessel_batch, edge, eigen, kernels
 from fowt_mdo.hydrodynamics.analytic import (
     HEAD_FACTOR,
     N_EDGE,
@@ -53,12 +58,7 @@ from fowt_mdo.hydrodynamics.analytic import (
     _lagrange,
     series_options,
 )
-from fowt_mdo.hydrodynamics.linalg_batch import solve_rank_one_update
-
-try:
-    from fowt_mdo.hydrodynamics import kernels
-except ImportError:          # numba missing: the numpy path (~2 ms per hull slower)
-    kernels = None
+from fowt_mdo.hydrodynamics.linalg_batch import solve_galerkin
 
 logger = logging.getLogger(__name__)
 
@@ -205,8 +205,6 @@ def _section_grams(tab, sec, a, s, tail):
     """Gram sums ``sum_n b_n b_n^T / R_n'`` of one section, m = 0 (P x P) and m = 1
     ((P+2) square), each (nc, rows, K, K); the far tail (``tail``) with its remainder."""
     counts = tab.opts["n_edge"]
-    if kernels is None:
-        return _section_grams_numpy(tab, sec, a, s, tail)
     n_p = sum(counts)
     grams = [np.empty((a.size * sec.rows, n, n)) for n in (n_p, n_p + 2)]
     index, values = _section_series(sec, a, s, counts)
@@ -246,7 +244,8 @@ def _kernel_constants(counts):
 
 
 def _section_grams_numpy(tab, sec, a, s, tail):
-    """:func:`_section_grams` in numpy (without numba): blocks of points, BLAS products."""
+    """:func:`_section_grams` in numpy: blocks of points, BLAS products (the reference the
+    compiled kernel is tested against; ~2 ms per hull slower)."""
     counts = tab.opts["n_edge"]
     n_p = sum(counts)
     grams = [np.empty((a.size, sec.rows, n, n)) for n in (n_p, n_p + 2)]
@@ -371,12 +370,10 @@ def _heave(a, s, b0, inv_r0, beta, g_out, inner, counts):
     n_p = sum(counts)
     g_in, e0 = inner
     u = b0[..., :n_p]
-    real = g_out + inv_r0.real[..., None, None] * u[..., :, None] * u[..., None, :] \
-        - g_in[:, None, :n_p, :n_p]
     m0, m2 = s[:, None] * edge.moments(counts, 0), s[:, None] ** 3 * edge.moments(counts, 2)
     rhs_h = ((m2 - (0.5 * a * a)[:, None] * m0) / (2.0 * s[:, None]))[:, None, :]
     cols = np.stack(np.broadcast_arrays(rhs_h, e0[:, None, :n_p]), axis=-1)
-    y, z_u = solve_rank_one_update(real, inv_r0.imag, u, cols)
+    y, z_u = solve_galerkin(g_out, g_in, inv_r0.real, inv_r0.imag, u, cols)
     y_h, z = y[..., 0], y[..., 1]
     y_d = -beta[..., None] * z_u
     e0p = e0[:, None, :n_p]
@@ -398,13 +395,11 @@ def _surge_pitch(a, s, b0, inv_r0, beta, g_out, inner, counts):
     ib, iqp = n_p, n_p + 2                  # bottom and pitch-Q rows of the inner Gram
     g_in, _ = inner
     u = b0[..., :n_p]
-    real = g_out[..., :n_p, :n_p] + inv_r0.real[..., None, None] * u[..., :, None] * u[..., None, :] \
-        - g_in[:, None, :n_p, :n_p]
     m0, m2 = s[:, None] * edge.moments(counts, 0), s[:, None] ** 3 * edge.moments(counts, 2)
     ac, sc = a[:, None], s[:, None]
     pitch = (-(ac * m2 - ac**3 / 4.0 * m0) / (2.0 * sc) - g_in[:, :n_p, iqp])[:, None, :]
     cols = np.stack([-g_out[..., :n_p, iw[0]], pitch - g_out[..., :n_p, iw[1]]], axis=-1)
-    y, z_u = solve_rank_one_update(real, inv_r0.imag, u, cols)
+    y, z_u = solve_galerkin(g_out, g_in, inv_r0.real, inv_r0.imag, u, cols)
     shift = inv_r0[..., None] * b0[..., iw]                            # (nc, n_w, 2)
     coef = np.stack([y[..., 0] - shift[..., None, 0] * z_u, y[..., 1] - shift[..., None, 1] * z_u,
                      -beta[..., None] * z_u], axis=-1)                 # (nc, n_w, P, 3)

@@ -26,10 +26,14 @@ Measured (2-core AMD EPYC, znver1): 205 ns per point against ~300 ns in numpy; t
 went from 3.2 to 2.7 ms per hull (300 hulls) and, with the cached depth tables, from 10 to
 6.6 ms for one hull. LLVM vectorises few of the lane loops (gathers of the section tables
 and the alias checks between the work rows defeat it), and the Gram accumulation through
-memory costs ~50 ns a point: register-blocked accumulation and pre-gathered lane tables are
-the next steps. Every lane is computed alone, so the results do not depend on the chunking
+memory cost ~64 ns a point (0.46 of 1.29 ms per hull); the terms of :data:`MC` = 4 modes
+are now added per load and store of an accumulator, still in mode order (bit for bit the
+same sums): 1.29 -> 1.17 ms per hull for the kernel (MC = 8 and flat accumulator rows
+measured slower). Pre-gathered lane tables and a register-blocked product are the next
+steps. Every lane is computed alone, so the results do not depend on the chunking
 or order of the hulls. ``cache=True`` stores the compiled code in ``__pycache__``: the first
-call in a new environment compiles it (6.4 s measured), later processes load it (the first
+call in a new environment compiles it (11.4 s measured for this module and
+:mod:`.linalg_batch` together), later processes load it (the first
 solve of a process 0.55 s, most of it loading).
 """
 
@@ -163,6 +167,40 @@ def _points(m, l0, n, lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c
         w[1, j] = lane_a[lane] / (-xa[j] / ratio - 1.0)
 
 
+#: modes whose Gram terms are added to the accumulators in one pass (each entry loaded and
+#: stored once per MC modes, the terms still added in mode order)
+MC = 4
+
+
+@njit(cache=True)
+def _accumulate4(acc, ltb, vb, n_p, n_k, n):
+    """``acc[fam, p, q] += sum_i ltb[i, off + p] vb[i, q]`` over the MC slots, in slot order."""
+    for fam, off, size in ((0, 0, n_p), (1, n_p, n_k)):
+        for p in range(size):
+            l0r, l1r, l2r, l3r = ltb[0, off + p], ltb[1, off + p], ltb[2, off + p], ltb[3, off + p]
+            for q in range(p, size):
+                a = acc[fam, p, q]
+                v0, v1, v2, v3 = vb[0, q], vb[1, q], vb[2, q], vb[3, q]
+                for j in range(n):
+                    t = a[j]
+                    t += l0r[j] * v0[j]
+                    t += l1r[j] * v1[j]
+                    t += l2r[j] * v2[j]
+                    t += l3r[j] * v3[j]
+                    a[j] = t
+
+
+@njit(cache=True)
+def _accumulate(acc, ltb, vb, n_p, n_k, n, cnt):
+    """:func:`_accumulate4` for the first ``cnt`` slots (the section's last modes)."""
+    for i in range(cnt):
+        for fam, off, size in ((0, 0, n_p), (1, n_p, n_k)):
+            for p in range(size):
+                for q in range(p, size):
+                    for j in range(n):
+                        acc[fam, p, q, j] += ltb[i, off + p, j] * vb[i, q, j]
+
+
 @njit(cache=True)
 def section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, sin_h, cos_h,
                   amplitude, modes, counts, lams, pref, hankel, phase, series_index,
@@ -188,20 +226,24 @@ def section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, si
     n_p = pref.size
     n_k = n_p + 2
     n_win = tail_pow.shape[1]
-    v = np.empty((n_k, LANES))
-    w = np.empty((2, LANES))
-    lt = np.empty((n_k + n_p, LANES))        # v w_0 (P rows), v w_1 (P+2 rows)
     rt = np.empty((n_k, LANES))
     work = np.empty((6, LANES))
     bits = np.empty((2, LANES), np.int64)
     acc = np.empty((2, n_k, n_k, LANES))
     rem = np.empty((2, n_k, n_k, LANES))
     ptr = lane_series.copy()
+    vb = np.empty((MC, n_k, LANES))          # v, w and lt of the last MC modes
+    wb = np.empty((MC, 2, LANES))
+    ltb = np.empty((MC, n_k + n_p, LANES))   # v w_0 (P rows), v w_1 (P+2 rows)
     for l0 in range(0, n_lanes, LANES):
         n = min(LANES, n_lanes - l0)
         acc[:] = 0.0
         rem[:] = 0.0
         for m in range(modes):
+            slot = m % MC
+            v = vb[slot]
+            w = wb[slot]
+            lt = ltb[slot]
             _points(m, l0, n, lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c,
                     sin_h, cos_h, amplitude, counts, lams, pref, hankel, phase, ratio_table,
                     ratio_num, ratio_den, ratio_given, modes, work, bits, v, w)
@@ -217,11 +259,10 @@ def section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, si
                 if p < n_p:
                     for j in range(n):
                         lt[p, j] = v[p, j] * w[0, j]
-            for fam, off, size in ((0, 0, n_p), (1, n_p, n_k)):
-                for p in range(size):
-                    for q in range(p, size):
-                        for j in range(n):
-                            acc[fam, p, q, j] += lt[off + p, j] * v[q, j]
+            if slot == MC - 1:
+                _accumulate4(acc, ltb, vb, n_p, n_k, n)
+            elif m == modes - 1:
+                _accumulate(acc, ltb, vb, n_p, n_k, n, slot + 1)
             t = m - tail_start
             if tail_start >= 0 and t >= 0:   # remainder window
                 for p in range(n_k):
