@@ -75,13 +75,39 @@ class RowError:
 
 def validate_rows(df: pd.DataFrame) -> list[RowError]:
     """One error per bad row (the first bad field found), in row order."""
+    return _validate(df, *_parsed(df))
+
+
+def _validate(df, kinds, numbers):
+    suspect = np.flatnonzero(~_plainly_valid(df, kinds, numbers))
     errors = []
-    for i, row in enumerate(df.itertuples(index=False)):
-        rec = row._asdict()
-        err = _row_error(i, rec)
+    for i, row in zip(suspect, df.iloc[suspect].itertuples(index=False)):
+        err = _row_error(int(i), row._asdict())
         if err is not None:
             errors.append(err)
     return errors
+
+
+def _parsed(df):
+    """Normalised mooring names and the numeric columns as float arrays (NaN where not a number)."""
+    kinds = df["mooring"].astype(str).str.strip().str.lower().to_numpy()
+    numbers = {c: pd.to_numeric(df[c], errors="coerce").to_numpy(float) for c in _NUMERIC}
+    return kinds, numbers
+
+
+def _plainly_valid(df, kinds, numbers):
+    """Rows that pass every check of :func:`_row_error`, found column-wise; only numeric
+    columns are trusted (elsewhere every row is checked one by one, which names the field)."""
+    ok = np.isin(kinds, MOORING_TYPES)
+    for c in _NUMERIC:
+        if not pd.api.types.is_numeric_dtype(df[c]) or pd.api.types.is_bool_dtype(df[c]):
+            return np.zeros(len(df), bool)
+        v = numbers[c]
+        ok &= np.isfinite(v) & (v > 0.0)
+    with np.errstate(invalid="ignore"):
+        ok &= (numbers["water_depth_m"] <= MAX_WATER_DEPTH) & (numbers["radius_m"] <= MAX_HULL_RADIUS)
+        ok &= (numbers["draft_m"] < numbers["water_depth_m"]) & (numbers["line_angle_deg"] <= 90.0)
+    return ok
 
 
 def _row_error(i, rec) -> RowError | None:
@@ -204,7 +230,8 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
     if missing:
         raise ValueError(f"missing input column(s): {', '.join(missing)}")
     df = df.reset_index(drop=True)
-    errors = {e.row: e for e in validate_rows(df)}
+    kinds, numbers = _parsed(df)
+    errors = {e.row: e for e in _validate(df, kinds, numbers)}
     for e in errors.values():
         log.warning("%s", e)
     n = len(df)
@@ -214,8 +241,6 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
         out["reason"][i] = f"invalid input: {e.field}: {e.message}"
     bad = np.zeros(n, bool)
     bad[list(errors)] = True
-    kinds = df["mooring"].astype(str).str.strip().str.lower().to_numpy()
-    numbers = {c: pd.to_numeric(df[c], errors="coerce").to_numpy(float) for c in _NUMERIC}
     tasks = []
     for kind in MOORING_TYPES:
         rows = np.flatnonzero((kinds == kind) & ~bad)
@@ -233,8 +258,7 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
         for c, v in res.items():
             out[c][idx] = v
     extra = [c for c in df.columns if c not in INPUT_COLUMNS]
-    return pd.concat([df[extra], df[list(INPUT_COLUMNS)], pd.DataFrame(out, index=df.index)],
-                     axis=1)
+    return pd.DataFrame({**{c: df[c] for c in extra + list(INPUT_COLUMNS)}, **out}, index=df.index)
 
 
 def main(argv=None) -> int:
