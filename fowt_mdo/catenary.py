@@ -1,4 +1,4 @@
-"""Vectorised quasi-static elastic catenary with a frictionless seabed (pure numpy).
+"""Vectorised quasi-static elastic catenary with a frictionless seabed.
 
 The same physics as ``moorpy.Catenary.catenary`` with ``CB = 0`` ([J] chapter 2, the
 quasi-static mooring line module; [MP]), solved for whole arrays of lines at once so that
@@ -76,6 +76,13 @@ Hard cases
 ``L >= chord``. Infeasible or non-finite inputs (``L <= 0``, ``EA <= 0``, ``Z <= 0``,
 ``X < 0``, ``w < 0``) give ``ok = False`` and zeros.
 
+Implementation
+--------------
+:func:`solve` and :func:`fairlead_force_and_stiffness` run the compiled per-line kernel
+:mod:`fowt_mdo.catenary_kernel` (bit-identical to the numpy code kept as the reference,
+:func:`_solve_numpy`, :func:`_fairlead_numpy`; figures there): ~30 us instead of ~1 ms for
+the 4 lines of one design, 1.0 instead of 2.6 ms for 1024 lines.
+
 References
 ----------
 [J]  J. Jonkman, *Dynamics Modeling and Loads Analysis of an Offshore Floating Wind
@@ -94,6 +101,8 @@ import logging
 import numpy as np
 from numpy.typing import ArrayLike
 
+from fowt_mdo import catenary_kernel as ck
+
 logger = logging.getLogger(__name__)
 
 #: default closure tolerance, relative to max(L, chord)
@@ -110,6 +119,7 @@ SERIES_X = 1.0e-6
 GUESS_ITER = 3
 #: names of the line states returned in ``regime``
 REGIMES = ("suspended", "touchdown", "slack", "infeasible")
+_REGIME_NAMES = np.array(REGIMES)  # indexed by the kernel's regime codes
 
 
 def _log1p_over_x(x):
@@ -291,6 +301,32 @@ def _classify(span, height, length, ea, w):
     return feasible, slack, slice(None) if iterated.all() else np.flatnonzero(iterated)
 
 
+def _solve_numpy(span, height, length, ea, w, h0=None, v0=None, tol=DEFAULT_TOL,
+                 maxiter=DEFAULT_MAXITER) -> dict:
+    """:func:`solve` in numpy over whole arrays (the reference of the compiled kernel)."""
+    flat, shape = _as_flat(span, height, length, ea, w, h0, v0)
+    span, height, length, ea, w, h0, v0 = flat
+    feasible, slack, todo = _classify(span, height, length, ea, w)
+    sub = [a[todo] for a in (span, height, length, ea, w)]
+    h, v = h0[todo], v0[todo]
+    cold = np.flatnonzero(~((h >= 0.0) & (v > 0.0)))
+    if cold.size:
+        h[cold], v[cold] = _initial_guess(*(a[cold] for a in sub))
+    done, iters = _newton(*sub, h, v, tol, maxiter)
+    done &= np.isfinite(h) & np.isfinite(v)
+    if not np.all(done):
+        logger.warning("catenary: %d of %d lines did not converge in %d iterations",
+                       done.size - int(done.sum()), span.size, maxiter)
+    out = _outputs(todo, np.where(done, h, 0.0), np.where(done, v, 1.0), done, slack,
+                   (height, length, ea, w))
+    out["ok"] &= feasible
+    out["regime"][~feasible] = REGIMES[3]
+    out["iterations"][todo] = iters
+    return {key: val.reshape(shape + val.shape[1:]) for key, val in out.items()}
+
+
+
+
 def solve(*, span: ArrayLike, height: ArrayLike, length: ArrayLike, ea: ArrayLike,
           w: ArrayLike, h0: ArrayLike | None = None, v0: ArrayLike | None = None,
           tol: float = DEFAULT_TOL, maxiter: int = DEFAULT_MAXITER) -> dict:
@@ -329,25 +365,40 @@ def solve(*, span: ArrayLike, height: ArrayLike, length: ArrayLike, ea: ArrayLik
         ``V < w L``) and ``slack`` (fully slack, ``H = 0``) booleans; ``regime`` one of
         ``REGIMES`` per line; ``ok`` (feasible and converged); ``iterations``.
     """
-    flat, shape = _as_flat(span, height, length, ea, w, h0, v0)
-    span, height, length, ea, w, h0, v0 = flat
-    feasible, slack, todo = _classify(span, height, length, ea, w)
-    sub = [a[todo] for a in (span, height, length, ea, w)]
-    h, v = h0[todo], v0[todo]
-    cold = np.flatnonzero(~((h >= 0.0) & (v > 0.0)))
-    if cold.size:
-        h[cold], v[cold] = _initial_guess(*(a[cold] for a in sub))
-    done, iters = _newton(*sub, h, v, tol, maxiter)
-    done &= np.isfinite(h) & np.isfinite(v)
-    if not np.all(done):
+    shape, inp = _pack(span, height, length, ea, w, np.nan if h0 is None else h0,
+                       np.nan if v0 is None else v0)
+    out, failed = ck.solve_lines(inp, float(tol), int(maxiter))
+    _warn(failed, inp.shape[1], maxiter)
+    return _solution(out, shape)
+
+
+def _pack(*arrays, shape=()):
+    """The broadcast shape (also against ``shape``) and a (len(arrays), n) float array of
+    the broadcast inputs: one array for the kernel (~1 us of dispatch per argument;
+    ``np.broadcast_to``, ``np.broadcast_shapes`` cost ~5 us each, an assignment ~0.5 us)."""
+    shape = np.broadcast(np.empty(shape, bool), *arrays).shape
+    inp = np.empty((len(arrays),) + shape)
+    for j, a in enumerate(arrays):
+        inp[j] = a
+    return shape, inp.reshape(len(arrays), -1)
+
+
+def _warn(failed, n, maxiter):
+    if failed:
         logger.warning("catenary: %d of %d lines did not converge in %d iterations",
-                       done.size - int(done.sum()), span.size, maxiter)
-    out = _outputs(todo, np.where(done, h, 0.0), np.where(done, v, 1.0), done, slack,
-                   (height, length, ea, w))
-    out["ok"] &= feasible
-    out["regime"][~feasible] = REGIMES[3]
-    out["iterations"][todo] = iters
-    return {key: val.reshape(shape + val.shape[1:]) for key, val in out.items()}
+                       failed, n, maxiter)
+
+
+def _solution(out, shape):
+    """The dict of :func:`solve` (shape ``shape``) from the outputs of the kernel."""
+    real, k, flags, code, iters = out
+    sol = {"h": real[0], "v": real[1], "tension": real[2], "anchor_h": real[3],
+           "anchor_v": real[4], "laid_length": real[5], "k": k, "touchdown": flags[0],
+           "slack": flags[1], "regime": _REGIME_NAMES[code], "ok": flags[2],
+           "iterations": iters}
+    if shape == iters.shape:
+        return sol
+    return {key: val.reshape(shape + val.shape[1:]) for key, val in sol.items()}
 
 
 def _outputs(todo, h, v, done, slack, full):
@@ -423,9 +474,25 @@ def fairlead_force_and_stiffness(*, anchor: ArrayLike, fairlead: ArrayLike,
         ``ok = False`` get zero force and stiffness.
     """
     rel = np.asarray(fairlead, dtype=float) - np.asarray(anchor, dtype=float)
+    shape, inp = _pack(length, ea, w, np.nan if h0 is None else h0,
+                       np.nan if v0 is None else v0, shape=rel.shape[:-1])
+    rel_b = np.empty(shape + (3,))
+    rel_b[...] = rel
+    out, failed, force, stiffness = ck.fairlead_lines(rel_b.reshape(-1, 3), inp, float(tol),
+                                                      int(maxiter))
+    _warn(failed, inp.shape[1], maxiter)
+    sol = _solution(out, shape)
+    return {**sol, "force": force.reshape(shape + (3,)),
+            "stiffness": stiffness.reshape(shape + (3, 3)),
+            "taut_excess": out[0][6].reshape(shape)}
+
+
+def _fairlead_numpy(anchor, fairlead, length, ea, w, h0=None, v0=None, tol=DEFAULT_TOL,
+                    maxiter=DEFAULT_MAXITER) -> dict:
+    """:func:`fairlead_force_and_stiffness` in numpy (the reference of the kernel)."""
+    rel = np.asarray(fairlead, dtype=float) - np.asarray(anchor, dtype=float)
     span = np.hypot(rel[..., 0], rel[..., 1])
-    sol = solve(span=span, height=rel[..., 2], length=length, ea=ea, w=w, h0=h0, v0=v0,
-                tol=tol, maxiter=maxiter)
+    sol = _solve_numpy(span, rel[..., 2], length, ea, w, h0, v0, tol, maxiter)
     span = np.broadcast_to(span, sol["h"].shape)
     rel = np.broadcast_to(rel, sol["h"].shape + (3,))
     vertical = span <= 0.0

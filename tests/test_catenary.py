@@ -14,6 +14,9 @@ Tolerances
 * MoorPy's analytic stiffness (inverse of its Jacobian at its last iterate):
   ``1e-4`` of the largest entry.
 * Own central differences: ``1e-6`` of the largest entry.
+* Compiled kernel against the numpy reference (``_solve_numpy``): ``1e-12`` relative
+  per entry, NaN patterns and integer/boolean/string outputs equal (measured:
+  bit-identical).
 """
 
 from __future__ import annotations
@@ -400,3 +403,87 @@ def test_3d_stiffness_matches_central_differences():
     err = np.abs(fd - out["stiffness"]).max(axis=(1, 2)) / np.abs(fd).max(axis=(1, 2))
     assert out["ok"].all() and err.max() < 1e-6
     np.testing.assert_allclose(np.linalg.norm(out["force"], axis=-1), out["tension"])
+
+
+# -------------------------------------------------- compiled kernel against numpy
+
+
+def _mixed_lines(rng, n=4000):
+    """Random lines of every regime: taut, suspended, touchdown, fully slack, vertical
+    (``X = 0``), neutral (``w = 0``), infeasible, and lines that reach ``maxiter``."""
+    z = rng.uniform(5.0, 300.0, n)
+    x = z * np.where(rng.random(n) < 0.1, 0.0, 10.0 ** rng.uniform(-8.0, 1.0, n))
+    ea = 10.0 ** rng.uniform(6.0, 10.0, n)
+    w = np.where(rng.random(n) < 0.05, 0.0, 10.0 ** rng.uniform(0.0, 3.5, n))
+    chord = np.hypot(x, z)
+    # L from strained (0.9 chord) through taut and touchdown to fully slack (X + 1.5 L_h)
+    length = chord + rng.uniform(-0.1, 1.5, n) * (x + cat._hanging_length(z, ea, w) - chord)
+    length[w == 0.0] = chord[w == 0.0] * rng.uniform(0.9, 1.1, int((w == 0.0).sum()))
+    bad = rng.random(n) < 0.03
+    for arr, val in zip((x, z, length, ea, w), (-1.0, 0.0, np.nan, -1.0, np.inf)):
+        arr[bad & (rng.random(n) < 0.3)] = val
+    return x, z, length, ea, w
+
+
+def _max_relative_difference(a, b):
+    """Max of ``|a - b| / max(|b|, tiny)`` where both are finite; NaN patterns must match."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    np.testing.assert_array_equal(np.isnan(a), np.isnan(b))
+    fin = np.isfinite(b)
+    return float(np.max(np.abs(a[fin] - b[fin]) / np.maximum(np.abs(b[fin]), 1e-300),
+                        initial=0.0))
+
+
+KERNEL_RTOL = 1.0e-12  # relative, per output entry; measured: 0 (bit-identical)
+
+
+@pytest.mark.parametrize("warm, maxiter", [(False, cat.DEFAULT_MAXITER), (True, 50), (False, 3)])
+def test_compiled_solve_matches_numpy_reference(warm, maxiter):
+    x, z, length, ea, w = _mixed_lines(np.random.default_rng(11))
+    h0 = v0 = None
+    if warm:
+        ref0 = cat._solve_numpy(x, z, length, ea, w)
+        rng = np.random.default_rng(12)
+        h0 = ref0["h"] * rng.uniform(0.5, 1.5, x.size)
+        v0 = np.where(rng.random(x.size) < 0.2, np.nan, ref0["v"] * rng.uniform(0.8, 1.2, x.size))
+    sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w, h0=h0, v0=v0, maxiter=maxiter)
+    ref = cat._solve_numpy(x, z, length, ea, w, h0, v0, maxiter=maxiter)
+    assert list(sol) == list(ref)
+    regimes = set(ref["regime"])
+    assert regimes == set(cat.REGIMES) and (maxiter > 3 or not ref["ok"].all())
+    for key, val in ref.items():
+        assert sol[key].dtype == val.dtype and sol[key].shape == val.shape, key
+        if val.dtype.kind in "biU":
+            np.testing.assert_array_equal(sol[key], val, err_msg=key)
+        else:
+            assert _max_relative_difference(sol[key], val) <= KERNEL_RTOL, key
+
+
+def test_compiled_fairlead_force_matches_numpy_reference():
+    x, z, length, ea, w = _mixed_lines(np.random.default_rng(13), n=2000)
+    az = np.random.default_rng(14).uniform(0.0, 2.0 * np.pi, x.size)
+    anchor = np.stack([np.full(x.size, 3.0), np.full(x.size, -2.0), np.zeros(x.size)], -1)
+    fairlead = anchor + np.stack([x * np.cos(az), x * np.sin(az), z], -1)
+    args = dict(anchor=anchor.reshape(40, 50, 3), fairlead=fairlead.reshape(40, 50, 3),
+                length=length.reshape(40, 50), ea=ea.reshape(40, 50), w=w.reshape(40, 50))
+    out = cat.fairlead_force_and_stiffness(**args)
+    ref = cat._fairlead_numpy(**args)
+    assert list(out) == list(ref)
+    for key, val in ref.items():
+        assert out[key].dtype == val.dtype and out[key].shape == val.shape, key
+        if val.dtype.kind in "biU":
+            np.testing.assert_array_equal(out[key], val, err_msg=key)
+        else:
+            assert _max_relative_difference(out[key], val) <= KERNEL_RTOL, key
+    one = cat.fairlead_force_and_stiffness(anchor=[0.0, 0.0, 0.0], fairlead=[30.0, 40.0, 150.0],
+                                           length=200.0, **WIRE)
+    assert one["force"].shape == (3,) and one["stiffness"].shape == (3, 3)
+    assert one["h"].shape == () and one["regime"].shape == ()
+
+
+def test_kernel_constants_match():
+    from fowt_mdo import catenary_kernel as ck
+    for name in ("STEP_SHRINK", "H_FLOOR", "SERIES_X", "GUESS_ITER"):
+        assert getattr(ck, name) == getattr(cat, name), name
+    assert [cat.REGIMES[c] for c in (ck.SUSPENDED, ck.TOUCHDOWN, ck.SLACK, ck.INFEASIBLE)] == \
+        ["suspended", "touchdown", "slack", "infeasible"]
