@@ -76,24 +76,27 @@ def natural_frequencies(omega, *, mass, added_mass, stiffness, modes=NATURAL_MOD
     """Uncoupled natural frequencies ``w_j = sqrt(C_jj / (M_jj + A_jj(w_j)))``, (n, len(modes)).
 
     Fixed-point iteration from ``A(w_max)``, with ``A_jj(w)`` interpolated linearly on the
-    grid (held constant beyond its ends). A mode without positive stiffness has no natural
-    frequency: 0 is returned for it.
+    grid (held constant beyond its ends), all designs and modes together; a value leaves
+    the iteration once it moves by less than ``tol`` (relative, absolute below 1 rad/s).
+    A mode without positive stiffness has no natural frequency: 0 is returned for it.
     """
     w = np.asarray(omega, float)
-    out = np.zeros((mass.shape[0], len(modes)))
-    for col, j in enumerate(modes):
-        c = np.maximum(stiffness[:, j, j], 0.0)
-        m = mass[:, j, j]
-        a = added_mass[:, :, j, j]
-        wn = np.sqrt(c / np.maximum(m + a[:, -1], 1e-30))
-        for _ in range(iterations):
-            new = np.sqrt(c / np.maximum(m + _interp_rows(wn, w, a), 1e-30))
-            done = np.all(np.abs(new - wn) <= tol * np.maximum(new, 1.0))
-            wn = new
-            if done:
-                break
-        out[:, col] = wn
-    return out
+    modes = list(modes)
+    n, k = mass.shape[0], len(modes)
+    c = np.maximum(stiffness[:, modes, modes], 0.0).ravel()              # (n k,)
+    m = mass[:, modes, modes].ravel()
+    a = np.moveaxis(added_mass[:, :, modes, modes], 1, 2).reshape(n * k, -1)  # (n k, n_w)
+    wn = np.sqrt(c / np.maximum(m + a[:, -1], 1e-30))
+    active = np.arange(n * k)
+    for _ in range(iterations):
+        new = np.sqrt(c[active] / np.maximum(m[active] + _interp_rows(wn[active], w, a[active]),
+                                              1e-30))
+        moving = np.abs(new - wn[active]) > tol * np.maximum(new, 1.0)
+        wn[active] = new
+        active = active[moving]
+        if active.size == 0:
+            break
+    return wn.reshape(n, k)
 
 
 def derived_raos(omega, xi, *, hub_height, radius, wavenumber, tension_sensitivity):

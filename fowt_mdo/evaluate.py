@@ -81,6 +81,8 @@ def validate_rows(df: pd.DataFrame) -> list[RowError]:
 def _validate(df, kinds, numbers):
     suspect = np.flatnonzero(~_plainly_valid(df, kinds, numbers))
     errors = []
+    if suspect.size == 0:
+        return errors
     for i, row in zip(suspect, df.iloc[suspect].itertuples(index=False)):
         err = _row_error(int(i), row._asdict())
         if err is not None:
@@ -90,9 +92,15 @@ def _validate(df, kinds, numbers):
 
 def _parsed(df):
     """Normalised mooring names and the numeric columns as float arrays (NaN where not a number)."""
-    kinds = df["mooring"].astype(str).str.strip().str.lower().to_numpy()
-    numbers = {c: pd.to_numeric(df[c], errors="coerce").to_numpy(float) for c in _NUMERIC}
+    kinds = np.array([str(k).strip().lower() for k in df["mooring"]], dtype=object)
+    numbers = {c: (df[c].to_numpy(float) if _plain_numbers(df[c])
+                   else pd.to_numeric(df[c], errors="coerce").to_numpy(float)) for c in _NUMERIC}
     return kinds, numbers
+
+
+def _plain_numbers(col) -> bool:
+    """A numeric, non-boolean column: its values are what ``float`` makes of them."""
+    return pd.api.types.is_numeric_dtype(col) and not pd.api.types.is_bool_dtype(col)
 
 
 def _plainly_valid(df, kinds, numbers):
@@ -100,7 +108,7 @@ def _plainly_valid(df, kinds, numbers):
     columns are trusted (elsewhere every row is checked one by one, which names the field)."""
     ok = np.isin(kinds, MOORING_TYPES)
     for c in _NUMERIC:
-        if not pd.api.types.is_numeric_dtype(df[c]) or pd.api.types.is_bool_dtype(df[c]):
+        if not _plain_numbers(df[c]):
             return np.zeros(len(df), bool)
         v = numbers[c]
         ok &= np.isfinite(v) & (v > 0.0)
