@@ -451,3 +451,30 @@ def test_compiled_galerkin_solves_equal_lapack_and_fall_back():
     assert np.all(np.isnan(x[bad])) and np.all(np.isnan(x_u[bad]))
     assert np.allclose(x[~bad], ref_x[~bad], rtol=0, atol=1e-13 * np.abs(ref_x[~bad]).max())
     assert np.allclose(x_u[~bad], ref_u[~bad], rtol=0, atol=1e-13 * np.abs(ref_u[~bad]).max())
+
+
+def test_compiled_series_ratios_and_inner_vectors_equal_numpy_bit_for_bit():
+    """series_kernels (power series of J and I, asymptotic I e^-x), kernels.bessel_ratio and
+    kernels.inner_vectors reproduce the numpy operations exactly (tolerance 0: the inner
+    series' sums cancel to 1e-7 of their terms, so any rounding change would be amplified)."""
+    rng = np.random.default_rng(3)
+    for counts in (analytic.N_EDGE, (3, 3), (1, 1), (2, 1)):
+        x = np.concatenate([rng.uniform(0.0, 12.0, 3000), np.geomspace(1e-6, 12.0, 500)])
+        scale = rng.uniform(0.1, 10.0, x.size)
+        assert np.array_equal(bessel_batch.series_transform(x, counts, scale),
+                              bessel_batch._series_transform_numpy(x, counts, scale))
+        x = np.concatenate([rng.uniform(0.0, 60.0, 3000), np.geomspace(1e-6, 500.0, 500)])
+        x_ref = x * rng.uniform(1.0, 3.0, x.size)
+        assert np.array_equal(bessel_batch.cosh_transform(x, x_ref, counts),
+                              bessel_batch.cosh_transform(x, x_ref, counts, compiled=False))
+    xx = np.geomspace(1e-5, 3e3, 20000).reshape(100, 200)
+    assert np.array_equal(bessel_batch.i1_over_i0_compiled(xx), bessel_batch.i1_over_i0(xx))
+    nu = np.linspace(0.05, 4.0, 80) ** 2 / G
+    for h in (200.0, 60.0):
+        opts = analytic.series_options(nu.max(), h)
+        tab = analytic_batch._depth_tables(nu, h, opts)
+        a = np.array([22.0, 4.5, 4.0, 10.0])
+        s = h - np.array([4.0, 50.0, 2.0, 20.0])
+        for got, ref in zip(analytic_batch._inner_grams(tab, a, s),
+                            analytic_batch._inner_grams_numpy(tab, a, s)):
+            assert all(np.array_equal(g, r) for g, r in zip(got, ref))

@@ -26,7 +26,15 @@ leading hull axis:
 
 Measured (300 hulls, 80 frequencies, 200 m, 2-core AMD EPYC): 2.6 ms CPU per hull before the
 compiled solves and Gram passes (:mod:`.kernels`: 0.36 s of the 0.64 s, the solves 0.065 s),
-~2.3 ms after; one hull 6.6 -> 5.9 ms (the machine shared, +-5 %).
+~2.3 ms after; one hull 6.6 -> 5.9 ms (the machine shared, +-5 %). One hull was then
+dominated by numpy calls outside the kernel (~1.5 us each, whatever their size); compiled
+since, bit for bit the same values: the power series of the edge transforms and of the
+propagating mode's ``I_mu`` (:mod:`.series_kernels`), the lane tables of the section kernel
+(:func:`.kernels.section_grams_hulls`) and the inner series' vectors and ``I_1/I_0``
+(:func:`.kernels.inner_vectors`): one hull 5.85 -> 3.65 ms (median of 400, runs interleaved
+with HEAD's), the batch 2.28 -> 2.1 ms CPU per hull. Left in numpy: the post-solve
+reductions of :func:`_heave` and :func:`_surge_pitch` (~0.5 ms), whose summation order
+would change.
 
 Agreement with :func:`.analytic.solve`: the Galerkin systems have condition numbers ~1e12,
 and ``solve`` itself moves by up to ~8e-9 of a coefficient's band maximum when the radius
@@ -58,6 +66,7 @@ from fowt_mdo.hydrodynamics.analytic import (
     _lagrange,
     series_options,
 )
+from fowt_mdo.hydrodynamics.inner_batch import _inner_grams, _inner_grams_numpy  # noqa: F401
 from fowt_mdo.hydrodynamics.linalg_batch import solve_galerkin
 
 logger = logging.getLogger(__name__)
@@ -83,6 +92,7 @@ class _Section:
     sin_h: np.ndarray      # sin k h, cos k h
     cos_h: np.ndarray
     amplitude: np.ndarray  # (families, rows * modes): c sqrt(2/pi) k^-(lam + 1/2)
+    k_min: float
 
 
 @dataclass(frozen=True)
@@ -107,7 +117,8 @@ def _section(k, h):
     c = 1.0 / np.sqrt(0.5 * h + np.sin(2.0 * flat * h) / (4.0 * flat))
     amplitude = c * np.sqrt(2.0 / np.pi) * flat ** -(lam[:, None] + 0.5)
     return _Section(rows=k.shape[0], modes=k.shape[1], k=flat, inv_k=1.0 / flat, c=c,
-                    sin_h=np.sin(flat * h), cos_h=np.cos(flat * h), amplitude=amplitude)
+                    sin_h=np.sin(flat * h), cos_h=np.cos(flat * h), amplitude=amplitude,
+                    k_min=float(flat.min()))
 
 
 def _remainder_window(index, decay):
@@ -150,20 +161,6 @@ def _cached_depth_tables(nu_bytes, h, opts_items):
     return _depth_tables(np.frombuffer(nu_bytes), h, dict(opts_items))
 
 
-def _gram(vectors, weight):
-    """``sum_n w_n v_n v_n^T`` as :func:`.analytic._gram`: vectors (..., n, K), weight (..., n)."""
-    return np.swapaxes(vectors * weight[..., None], -1, -2) @ vectors
-
-
-def _gram_with_remainder(vectors, weight, window, zeta):
-    """:func:`.analytic._gram_with_remainder` for vectors (..., n, K), with the window and
-    zeta factors of :func:`_remainder_window`."""
-    start, n_pow, n_win = window
-    scaled = vectors[..., start:, :] * n_pow.T
-    coef = _gram(scaled, weight[..., start:] * n_win) / n_win.size
-    return _gram(vectors, weight) + coef * zeta
-
-
 def _blocks(n_hulls, rows, modes, size):
     """(hull slice, row slice) pairs covering (n_hulls, rows) in blocks of ~size points, each
     contiguous in C order: whole rows of several hulls, or some rows of one hull."""
@@ -203,30 +200,30 @@ def _block_points(sec, rs, a, s, h, counts, work, series):
 
 def _section_grams(tab, sec, a, s, tail):
     """Gram sums ``sum_n b_n b_n^T / R_n'`` of one section, m = 0 (P x P) and m = 1
-    ((P+2) square), each (nc, rows, K, K); the far tail (``tail``) with its remainder."""
+    ((P+2) square), each (nc, rows, K, K); the far tail (``tail``) with its remainder.
+
+    One compiled call (:func:`.kernels.section_grams_hulls`) forms the lane tables and the
+    power-series values (:func:`_section_series`) and sums: ~25 numpy calls fewer, 0.1 ms
+    per section of a single-hull solve."""
     counts = tab.opts["n_edge"]
-    n_p = sum(counts)
+    consts = _kernel_constants(counts)
+    n_p = consts[1].size
     grams = [np.empty((a.size * sec.rows, n, n)) for n in (n_p, n_p + 2)]
-    index, values = _section_series(sec, a, s, counts)
-    lam, pref, hankel, phase, ratio_table, ratio_num, ratio_den = _kernel_constants(counts)
-    given = np.empty(0)
-    if a.min() * sec.k.min() < 2.0 ** (bessel_batch._FIT_OCTAVES[0] - 1):   # kernels docstring
+    given = _EMPTY
+    if a.min() * sec.k_min < 2.0 ** (bessel_batch._FIT_OCTAVES[0] - 1):   # kernels docstring
         given = bessel_batch.k1_over_k0(a[:, None] * sec.k).ravel()
     if tail:
         start, n_pow, n_win = tab.far_window
         tail_args = (start, n_pow, n_pow * n_win, tab.far_zeta)
     else:
-        tail_args = (-1, np.ones((n_p + 2, 1)), np.ones((n_p + 2, 1)), np.ones((n_p + 2, n_p + 2)))
-    lanes = np.arange(a.size * sec.rows)
-    lane_s = np.repeat(s, sec.rows)
-    kernels.section_grams(
-        np.repeat(a, sec.rows), lane_s, tab.depth - lane_s,
-        np.ascontiguousarray(np.repeat(s[:, None] ** (0.5 - lam), sec.rows, axis=0).T),
-        (lanes % sec.rows) * sec.modes, sec.k, sec.inv_k, sec.c, sec.sin_h, sec.cos_h,
-        sec.amplitude, sec.modes, np.array(counts), lam, pref, hankel, phase, index, values,
-        np.searchsorted(index, lanes * sec.modes), ratio_table, ratio_num, ratio_den, given,
-        *tail_args, *grams)
+        tail_args = consts[-1]
+    kernels.section_grams_hulls(
+        a, s, tab.depth, s[:, None] ** (0.5 - consts[0]), sec.rows, sec.k, sec.inv_k, sec.c,
+        sec.sin_h, sec.cos_h, sec.amplitude, sec.modes, *consts[2:-1], given, *tail_args, *grams)
     return [g.reshape(a.size, sec.rows, *g.shape[1:]) for g in grams]
+
+
+_EMPTY = np.empty(0)
 
 
 @lru_cache(maxsize=4)
@@ -237,10 +234,14 @@ def _kernel_constants(counts):
     hankel = np.array([[bessel_batch._hankel_coefficients(mu, 10) * sign for mu in (f, f + 1.0)]
                        for f in edge.FAMILIES])
     phi = (0.5 * lam + 0.25) * np.pi
-    return (lam, edge._family_constants(counts)[2], hankel, np.stack([np.cos(phi), np.sin(phi)], 1),
+    n_k = sum(counts) + 2
+    table, lams, n_per, two_pow = bessel_batch._series_constants(counts, edge._N_SERIES)
+    return (lam, edge._family_constants(counts)[2], n_per, lams, edge._family_constants(counts)[2],
+            hankel, np.stack([np.cos(phi), np.sin(phi)], 1), table, two_pow,
             bessel_batch._ratio_table("k").T.copy(),
             np.array(bessel_batch._ratio_coefficients(1.0, 1.0)),
-            np.array(bessel_batch._ratio_coefficients(0.0, 1.0)))
+            np.array(bessel_batch._ratio_coefficients(0.0, 1.0)),
+            (-1, np.ones((n_k, 1)), np.ones((n_k, 1)), np.ones((n_k, n_k))))   # no remainder
 
 
 def _section_grams_numpy(tab, sec, a, s, tail):
@@ -271,11 +272,12 @@ def _section_grams_numpy(tab, sec, a, s, tail):
 
 def _section_series(sec, a, s, counts):
     """Flat indices (C order over (nc, points)) of the arguments ``k s < 12`` of a section and
-    their edge transforms by the power series, computed for the whole chunk at once."""
+    their edge transforms by the power series, computed for the whole chunk at once (numpy:
+    the reference path; the compiled one forms them in :func:`.kernels.section_grams_hulls`)."""
     x = s[:, None] * sec.k
     index = np.flatnonzero(x < edge._X_SERIES)
     scale = (sec.c * s[:, None]).ravel()[index]
-    return index, bessel_batch.series_transform(x.ravel()[index], counts, scale)
+    return index, bessel_batch._series_transform_numpy(x.ravel()[index], counts, scale)
 
 
 def _outer_grams(tab, a, s):
@@ -298,46 +300,6 @@ def _tail_gram(weighted, vectors, window, zeta):
     right = vectors[..., start:] * n_pow[:n_k]
     coef = ((weighted[..., start:] * (n_pow[:n_k] * n_win)) @ np.swapaxes(right, -1, -2)) / n_win.size
     return weighted @ np.swapaxes(vectors, -1, -2) + coef * zeta[:n_k, :n_k]
-
-
-def _inner_grams(tab, a, s):
-    """Inner Gram and ``e_0`` for m = 0 and 1 as :func:`.analytic._inner_grams`, batched:
-    (nc, P+3, P+3) and (nc, P+3).
-
-    The same operations in the same order and memory layout (``e`` as (nc, L, P+3), one
-    product per hull): the sums of its bottom row cancel to ~1e-7 of their terms, so any
-    other summation order moves the results by ~1e-8 (measured with a reformulation as
-    products with hull-independent profiles, 0.2 ms per hull faster).
-    """
-    n_series, counts = tab.opts["n_series"], tab.opts["n_edge"]
-    n_p = sum(counts)
-    l_idx = np.arange(n_series)
-    sign = 1.0 - 2.0 * (l_idx % 2)
-    sc, ac = s[:, None], a[:, None]
-    lam = l_idx * np.pi / sc
-    m_norm = np.where(l_idx == 0, np.sqrt(sc), np.sqrt(sc / 2.0))
-    mean = np.where(l_idx == 0, sc / m_norm, 0.0)
-    lam_safe = np.where(l_idx == 0, 1.0, lam)
-    moment2 = np.where(l_idx == 0, sc**3 / 3.0, 2.0 * sc * sign / lam_safe**2) / m_norm
-    x = lam[:, 1:] * ac
-    r = bessel_batch.i1_over_i0(x)
-    next_ratio, dlog = (r, 1.0 / r - 2.0 / x), (x * r, x / r - 1.0)
-    e = np.empty((a.size, n_series, n_p + 3))
-    e[:, :, :n_p] = s[:, None, None] * edge.inner_table(n_series, counts) / m_norm[:, :, None]
-    e[:, :, n_p + 1] = -ac / (2.0 * sc) * mean
-    e[:, :, n_p + 2] = -(moment2 - 0.75 * ac * ac * mean) / (2.0 * sc)
-    out = []
-    for m in (0, 1):
-        bottom = np.empty_like(lam)
-        bottom[:, 0] = a**2 / 2.0 if m == 0 else a**3 / 4.0
-        bottom[:, 1:] = ac ** (m + 1) * next_ratio[m] / lam[:, 1:]
-        e[:, :, n_p] = sign / m_norm * bottom
-        gram = _gram_with_remainder(e[:, 1:], ac / dlog[m], tab.inner_window, tab.inner_zeta)
-        e0 = e[:, 0].copy()
-        if m == 1:
-            gram = gram + e0[:, :, None] * e0[:, None, :] * a[:, None, None]
-        out.append((gram, e0))
-    return out
 
 
 def _propagating(tab, w, g, a, s):

@@ -35,7 +35,7 @@ from functools import lru_cache
 import numpy as np
 from scipy import special
 
-from fowt_mdo.hydrodynamics import edge, eigen
+from fowt_mdo.hydrodynamics import edge, eigen, series_kernels
 
 #: power-series terms of the fractional-order I functions below _X_I_SERIES (enough at x = 30)
 _X_I_SERIES = 30.0
@@ -206,9 +206,38 @@ def cosine_transform(x, counts, trig, inv_x, amplitudes, scale, out, series=None
 
 
 def series_transform(x, counts, scale):
-    """``scale int_0^1 q(t) cos(x t) dt`` (P, N) for 1-D ``0 < x < 12`` from the power series."""
+    """``scale int_0^1 q(t) cos(x t) dt`` (P, N) for 1-D ``0 < x < 12`` from the power series
+    (compiled: :func:`.series_kernels.series_transform`; the numpy form is
+    :func:`_series_transform_numpy`)."""
+    table, lams, n_per, two_pow = _series_constants(counts, edge._N_SERIES)
+    out = np.empty((sum(counts), x.size))
+    series_kernels.series_transform(np.ascontiguousarray(x, dtype=float), table, lams, n_per,
+                                    two_pow, edge._family_constants(counts)[2],
+                                    np.ascontiguousarray(scale, dtype=float), out)
+    return out
+
+
+def _series_transform_numpy(x, counts, scale):
+    """:func:`series_transform` in numpy (the tested reference of the compiled one)."""
     _, _, pref = edge._family_constants(counts)
     return _families_by_series(x, counts, -1.0, edge._N_SERIES) * (pref[:, None] * scale)
+
+
+@lru_cache(maxsize=16)
+def _series_constants(counts, n_terms):
+    """Arguments of :func:`.series_kernels.families_by_series`: the table of
+    :func:`_series_table` as (n_terms, 2, families), ``lam``, counts and ``2^-lam``."""
+    return (_series_table(counts, n_terms)[..., 0].copy(), np.array(edge.FAMILIES),
+            np.array(counts, dtype=np.int64), np.array([2.0**-lam for lam in edge.FAMILIES]))
+
+
+@lru_cache(maxsize=8)
+def _ive_constants():
+    """Alternating Hankel coefficients of orders ``lam``, ``lam + 1`` (families, terms), as
+    :func:`_ive_large` forms them."""
+    alternate = (-1.0) ** np.arange(_N_I_ASYMPTOTIC)
+    return tuple(np.array([_hankel_coefficients(lam + j, _N_I_ASYMPTOTIC) * alternate
+                           for lam in edge.FAMILIES]) for j in (0.0, 1.0))
 
 
 def _recur_down(f_top, f_above, lam, top, inv_x, sign, n_p):
@@ -267,19 +296,34 @@ def _ive_large(x, counts):
     return out
 
 
-def cosh_transform(x, x_ref, counts):
+def cosh_transform(x, x_ref, counts, compiled=True):
     """``int_0^1 q(t) cosh(x t) dt / cosh(x_ref)`` (``0 < x <= x_ref``, 1-D), shape ``(P, N)``.
 
-    As :func:`.edge.cosh_transform` (transposed), with ``I_mu(x) e^-x`` computed here.
+    As :func:`.edge.cosh_transform` (transposed), with ``I_mu(x) e^-x`` computed here:
+    compiled (:mod:`.series_kernels`) or, ``compiled=False``, in numpy (the reference).
     """
     lam, p, pref = edge._family_constants(counts)
     ive = np.empty((lam.size, x.size))
     small = x < _X_I_SERIES
-    if small.any():
-        xs = x[small]
-        ive[:, small] = _families_by_series(xs, counts, 1.0, _N_I_SERIES) * np.exp(-xs)
-    if not small.all():
-        ive[:, ~small] = _ive_large(x[~small], counts)
+    n_small = np.count_nonzero(small)
+    if compiled:                  # C-contiguous outputs: one compiled specialisation
+        table, lams, n_per, two_pow = _series_constants(counts, _N_I_SERIES)
+        if n_small:
+            xs = x[small] if n_small < x.size else np.ascontiguousarray(x, dtype=float)
+            part = np.empty((lam.size, n_small))
+            series_kernels.families_by_series(xs, table, lams, n_per, two_pow, 1.0, part)
+            ive[:, small] = part * np.exp(-xs)
+        if n_small < x.size:
+            part = np.empty((lam.size, x.size - n_small))
+            series_kernels.ive_large(np.ascontiguousarray(x[~small]), *_ive_constants(), lams,
+                                     n_per, part)
+            ive[:, ~small] = part
+    else:
+        if n_small:
+            xs = x[small]
+            ive[:, small] = _families_by_series(xs, counts, 1.0, _N_I_SERIES) * np.exp(-xs)
+        if n_small < x.size:
+            ive[:, ~small] = _ive_large(x[~small], counts)
     scale = 2.0 * np.exp(x - x_ref) / (1.0 + np.exp(-2.0 * x_ref))
     return (pref * (-1.0) ** p)[:, None] * ive * scale
 
@@ -355,6 +399,24 @@ def k1_over_k0(x):
 def i1_over_i0(x):
     """``I_1(x) / I_0(x)`` for ``x > 0`` (any shape)."""
     return _ratio(x, "i", 1.0, 0.0, -1.0)
+
+
+@lru_cache(maxsize=2)
+def _compiled_ratio_constants(kind, sign):
+    return (_ratio_table(kind).T.copy(), np.array(_ratio_coefficients(1.0, sign)),
+            np.array(_ratio_coefficients(0.0, sign)))
+
+
+def i1_over_i0_compiled(x):
+    """:func:`i1_over_i0` by :func:`.kernels.bessel_ratio` (the same values bit for bit;
+    numpy below the fitted octaves)."""
+    from fowt_mdo.hydrodynamics import kernels  # kernels imports this module
+    x = np.ascontiguousarray(x, dtype=float)
+    if x.size and x.min() < 2.0 ** (_FIT_OCTAVES[0] - 1):
+        return i1_over_i0(x)
+    out = np.empty_like(x)
+    kernels.bessel_ratio(x, *_compiled_ratio_constants("i", -1.0), out)
+    return out
 
 
 def outgoing_wave_functions(x):

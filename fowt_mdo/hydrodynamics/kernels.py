@@ -33,16 +33,20 @@ measured slower). Pre-gathered lane tables and a register-blocked product are th
 steps. Every lane is computed alone, so the results do not depend on the chunking
 or order of the hulls. ``cache=True`` stores the compiled code in ``__pycache__``: the first
 call in a new environment compiles it (11.4 s measured for this module and
-:mod:`.linalg_batch` together), later processes load it (the first
-solve of a process 0.55 s, most of it loading).
+:mod:`.linalg_batch` together; 22 s since :func:`section_grams_hulls`, :func:`inner_vectors`
+and :mod:`.series_kernels` were added), later processes load it (the first
+solve of a process 0.55-0.7 s, most of it loading).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
 
 from fowt_mdo.hydrodynamics import bessel_batch as bb
+from fowt_mdo.hydrodynamics import edge, series_kernels
 
 _SIN = np.array(bb._SIN_KERNEL)
 _COS = np.array(bb._COS_KERNEL)
@@ -52,6 +56,7 @@ _OCT_LO, _OCT_HI = bb._FIT_OCTAVES
 _PIECES = bb._FIT_PIECES
 _MANTISSA = np.int64(0x000FFFFFFFFFFFFF)
 _HALF_EXPONENT = np.int64(1022 << 52)
+_X_SERIES = edge._X_SERIES
 #: (hull, row) lanes processed together: the loops over lanes are what the compiler
 #: vectorises, and the Gram accumulators of a block (~70 kB with the remainder) stay in L2
 LANES = 32
@@ -284,3 +289,123 @@ def section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, si
                             total += rem[fam, p, q, j] / n_win * tail_zeta[p, q]
                         g[l0 + j, p, q] = total
                         g[l0 + j, q, p] = total
+
+
+@njit(cache=True)
+def section_grams_hulls(a, s, depth, s_pow, rows, k, inv_k, c, sin_h, cos_h, amplitude, modes,
+                        counts, lams, pref, hankel, phase, series_table, two_pow, ratio_table,
+                        ratio_num, ratio_den, ratio_given, tail_start, tail_pow, tail_pow_win,
+                        tail_zeta, g0, g1):
+    """:func:`section_grams` for the hulls ``a, s`` (``s_pow`` (nc, 2) ``s^(1/2 - lam)``):
+    the lane tables and the power-series values of the points ``k s < 12``
+    (:func:`.series_kernels.series_transform`) formed here, in the numpy code's arithmetic
+    (:func:`.analytic_batch._section_series`), instead of in some twenty numpy calls."""
+    nc = a.size
+    n_pts = rows * modes
+    n_lanes = nc * rows
+    n_small = 0
+    for i in range(nc):
+        for pt in range(n_pts):
+            if s[i] * k[pt] < _X_SERIES:
+                n_small += 1
+    index = np.empty(n_small, np.int64)
+    x_small = np.empty(n_small)
+    scale = np.empty(n_small)
+    j = 0
+    for i in range(nc):
+        for pt in range(n_pts):
+            x = s[i] * k[pt]
+            if x < _X_SERIES:
+                index[j] = i * n_pts + pt
+                x_small[j] = x
+                scale[j] = c[pt] * s[i]
+                j += 1
+    values = np.empty((pref.size, n_small))
+    series_kernels.series_transform(x_small, series_table, lams, counts, two_pow, pref, scale,
+                                    values)
+    lane_a = np.empty(n_lanes)
+    lane_s = np.empty(n_lanes)
+    lane_gap = np.empty(n_lanes)
+    lane_pow = np.empty((2, n_lanes))
+    lane_base = np.empty(n_lanes, np.int64)
+    lane_series = np.empty(n_lanes, np.int64)
+    for lane in range(n_lanes):
+        i = lane // rows
+        lane_a[lane] = a[i]
+        lane_s[lane] = s[i]
+        lane_gap[lane] = depth - s[i]
+        lane_pow[0, lane] = s_pow[i, 0]
+        lane_pow[1, lane] = s_pow[i, 1]
+        lane_base[lane] = (lane % rows) * modes
+    lane_series[:] = np.searchsorted(index, np.arange(n_lanes) * modes)
+    section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, sin_h, cos_h,
+                  amplitude, modes, counts, lams, pref, hankel, phase, index, values,
+                  lane_series, ratio_table, ratio_num, ratio_den, ratio_given, tail_start,
+                  tail_pow, tail_pow_win, tail_zeta, g0, g1)
+
+
+@njit(cache=True, inline="always")
+def _ratio_value(xi, table, num, den):
+    """:func:`.bessel_batch._ratio` of one ``0 < x`` (above the fitted octaves)."""
+    if xi < 15.0:
+        mantissa, exponent = math.frexp(xi)
+        u = (mantissa - 0.5) * (2 * _PIECES)
+        iu = np.int64(u)
+        piece = min(max(exponent - _OCT_LO, 0), _OCT_HI - _OCT_LO) * _PIECES + iu
+        return _horner(table[piece], 2.0 * (u - iu) - 1.0)
+    inv = 1.0 / xi
+    return _horner(num, inv) / _horner(den, inv)
+
+
+@njit(cache=True)
+def bessel_ratio(x, table, num, den, out):
+    """:func:`.bessel_batch._ratio` of positive ``x`` (any shape, C order) into ``out``:
+    the fitted pieces ``table`` (pieces, degree + 1) below 15, ``num / den`` (Horner, in
+    ``1/x``) above; the caller handles arguments below the fitted octaves (scipy's values).
+    The same operations bit for bit."""
+    xf = x.ravel()
+    of = out.ravel()
+    for i in range(xf.size):
+        of[i] = _ratio_value(xf[i], table, num, den)
+
+
+@njit(cache=True)
+def inner_vectors(a, s, l_pi, sign, table, r_table, r_num, r_den, e0, e1, w0, w1):
+    """Vectors ``e`` (nc, L, P+3) of m = 0 and 1 (``e0, e1``) and the weights ``a / dlog``
+    (nc, L-1) of :func:`.analytic_batch._inner_grams_numpy`, element by element in its
+    arithmetic (``l_pi = l pi``, ``sign = (-1)^l``, ``table`` (L, P) :func:`.edge.inner_table`,
+    ``I_1/I_0`` by the ``r_*`` tables): ~45 numpy calls, 0.3 ms of a single-hull solve."""
+    n_l, n_p = table.shape
+    for c in range(a.size):
+        sc, ac = s[c], a[c]
+        for l in range(n_l):
+            lam = l_pi[l] / sc
+            if l == 0:
+                m_norm = np.sqrt(sc)
+                mean = sc / m_norm
+                moment2 = sc ** 3.0 / 3.0 / m_norm
+                bottom0 = ac * ac / 2.0
+                bottom1 = ac ** 3.0 / 4.0
+            else:
+                m_norm = np.sqrt(sc / 2.0)
+                mean = 0.0
+                moment2 = 2.0 * sc * sign[l] / (lam * lam) / m_norm
+                x = lam * ac
+                r = _ratio_value(x, r_table, r_num, r_den)
+                bottom0 = ac * r / lam
+                bottom1 = (ac * ac) * (1.0 / r - 2.0 / x) / lam
+                w0[c, l - 1] = ac / (x * r)
+                w1[c, l - 1] = ac / (x / r - 1.0)
+            for p in range(n_p):
+                v = sc * table[l, p] / m_norm
+                e0[c, l, p] = v
+                e1[c, l, p] = v
+            wall = -ac / (2.0 * sc) * mean
+            e0[c, l, n_p + 1] = wall
+            e1[c, l, n_p + 1] = wall
+            q = -(moment2 - 0.75 * ac * ac * mean) / (2.0 * sc)
+            e0[c, l, n_p + 2] = q
+            e1[c, l, n_p + 2] = q
+            f = sign[l] / m_norm
+            e0[c, l, n_p] = f * bottom0
+            e1[c, l, n_p] = f * bottom1

@@ -1,0 +1,130 @@
+"""Compiled (numba) power series of the batched cylinder solver's edge transforms.
+
+:func:`.bessel_batch._families_by_series` (``J_{lam+2p}(x)/x^lam`` below ``x = 12`` for the
+outer sections, ``I_{lam+2p}(x)/x^lam`` below 30 for the propagating mode) and
+:func:`.bessel_batch._ive_large` (the asymptotic ``I_mu e^-x`` above 30) cost a single-hull
+solve ~1.6 ms in numpy (80 frequencies, 200 m): some 70 Horner passes over small arrays of
+2 x 2 x N values and the 14-step downward recurrence, each a numpy call of ~1.5 us whatever
+its size. :func:`families_by_series` and :func:`ive_large` are the same formulas, point by
+point, in the numpy code's operation order (no fast-math: no FMA contraction, no
+reassociation; powers by ``pow`` as numpy's), so the values are the same bit for bit
+(``tests/test_hydro_analytic.py`` checks it). Exponentials stay in numpy (its ``exp`` may
+round differently from libm's).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: points per block: the loops over a block's points are what the compiler vectorises
+BLOCK = 64
+
+
+@njit(cache=True)
+def families_by_series(x, table, lams, counts, two_pow, sign, out):
+    """:func:`.bessel_batch._families_by_series` of 1-D ``x`` into ``out`` (P, N).
+
+    ``table`` (n_terms, 2, families) the power-series coefficients of
+    :func:`.bessel_batch._series_table` (highest power first), ``lams`` and ``counts`` per
+    family, ``two_pow`` their ``2^-lam``, ``sign`` -1 for ``J``, +1 for ``I``.
+    """
+    n_terms = table.shape[0]
+    n_fam = lams.size
+    half = np.empty(BLOCK)
+    t = np.empty(BLOCK)
+    inv_x = np.empty(BLOCK)
+    sums = np.empty((2, n_fam, BLOCK))
+    cur = np.empty(BLOCK)
+    above = np.empty(BLOCK)
+    for i0 in range(0, x.size, BLOCK):
+        n = min(BLOCK, x.size - i0)
+        for i in range(n):
+            half[i] = 0.5 * x[i0 + i]
+            t[i] = sign * half[i] * half[i]
+            inv_x[i] = 1.0 / x[i0 + i]
+        for r in range(2):
+            for f in range(n_fam):
+                total = sums[r, f]
+                c0, c1 = table[0, r, f], table[1, r, f]
+                for i in range(n):
+                    total[i] = c0 * t[i]
+                    total[i] += c1
+                for k in range(2, n_terms):
+                    ck = table[k, r, f]
+                    for i in range(n):
+                        total[i] = total[i] * t[i] + ck
+        col = 0
+        for f in range(n_fam):
+            n_p = counts[f]
+            top = 2 * (n_p - 1)
+            lam = lams[f]
+            for i in range(n):
+                if top == 0:                 # numpy's fast paths of ndarray ** int
+                    power = 1.0
+                elif top == 2:
+                    power = half[i] * half[i]
+                else:
+                    power = half[i] ** np.float64(top)
+                base = power * two_pow[f]
+                cur[i] = base * sums[0, f, i]
+                above[i] = base * half[i] * sums[1, f, i]
+                out[col + n_p - 1, i0 + i] = cur[i]
+            for j in range(top, 0, -1):      # f_{mu-1} = (2 mu / x) f_mu + sign f_{mu+1}
+                two_mu = 2.0 * (lam + j)
+                for i in range(n):
+                    below = two_mu * inv_x[i] * cur[i]
+                    below -= (-sign) * above[i]
+                    above[i] = cur[i]
+                    cur[i] = below
+                if (j - 1) % 2 == 0:
+                    row = col + (j - 1) // 2
+                    for i in range(n):
+                        out[row, i0 + i] = cur[i]
+            col += n_p
+
+
+@njit(cache=True)
+def series_transform(x, table, lams, counts, two_pow, pref, scale, out):
+    """:func:`.bessel_batch.series_transform`: ``scale int_0^1 q(t) cos(x t) dt`` (P, N) of
+    1-D ``0 < x < 12``, written to ``out``."""
+    families_by_series(x, table, lams, counts, two_pow, -1.0, out)
+    for p in range(out.shape[0]):
+        for i in range(x.size):
+            out[p, i] = out[p, i] * (pref[p] * scale[i])
+
+
+@njit(cache=True)
+def ive_large(x, c0, c1, lams, counts, out):
+    """:func:`.bessel_batch._ive_large` into ``out`` (P, N): ``c0, c1`` (families, terms) the
+    alternating Hankel coefficients of orders ``lam`` and ``lam + 1``, lowest power first."""
+    n_terms = c0.shape[1]
+    for i in range(x.size):
+        y = 0.125 / x[i]
+        amp = 1.0 / np.sqrt(2.0 * np.pi * x[i])
+        inv_x = 1.0 / x[i]
+        col = 0
+        for f in range(lams.size):
+            h0 = c0[f, n_terms - 1] * y      # _horner of the reversed coefficients
+            h0 += c0[f, n_terms - 2]
+            h1 = c1[f, n_terms - 1] * y
+            h1 += c1[f, n_terms - 2]
+            for k in range(n_terms - 3, -1, -1):
+                h0 *= y
+                h0 += c0[f, k]
+                h1 *= y
+                h1 += c1[f, k]
+            i_prev = amp * h0
+            i_cur = amp * h1
+            lam = lams[f]
+            x_pow = x[i] ** -lam
+            out[col, i] = i_prev * x_pow
+            mu = lam + 1.0
+            for p in range(1, counts[f]):
+                for _ in range(2):
+                    nxt = i_prev - (2.0 * mu) * inv_x * i_cur
+                    i_prev = i_cur
+                    i_cur = nxt
+                    mu += 1.0
+                out[col + p, i] = i_prev * x_pow
+            col += counts[f]
