@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import openmdao.api as om
 
@@ -22,8 +24,32 @@ def build_problem(*, mooring, num_designs=1, omega=None, hydro_backend="analytic
     from fowt_mdo.components.group import FOWTGroup
 
     w = default_omega() if omega is None else np.asarray(omega, float)
+    load_compiled_kernels()
     group = FOWTGroup(num_designs=int(num_designs), mooring=mooring, omega=w,
                       hydro_backend=hydro_backend, spectrum=spectrum,
                       tp=None if tp is None else float(tp), **criteria_options)
     return om.Problem(model=group, reports=reports,
                       comm=driver_mpi.model_comm() if comm is None else comm)
+
+
+@functools.cache
+def load_compiled_kernels() -> None:
+    """Load the compiled hydrodynamic and catenary kernels into this process, once.
+
+    numba loads a kernel's cached machine code at its first call (~1 s for all of them
+    here; on a fresh install it compiles them first, ~25 s, and caches the result next to
+    the modules). Doing that when a problem is built puts it with the other set-up costs
+    (imports, ``setup``) instead of inside the first evaluation, where it would make the
+    first generation of an optimisation look slower than it is: run by every rank of an
+    MPI run, it alone held ``mpirun -n 2`` at 1.59x one rank at population 400. One tiny
+    evaluation of each path, through the same functions the model calls.
+    """
+    from fowt_mdo import mooring
+    from fowt_mdo.hydrodynamics import batch_coefficients
+
+    batch_coefficients([10.0], [20.0], [200.0], default_omega(8))
+    for kind in ("tlp", "slack"):
+        length = 180.0 if kind == "tlp" else 400.0
+        mooring.at_offset(kind, radius=np.array([10.0]), draft=np.array([20.0]),
+                          depth=np.array([200.0]), angle_deg=np.array([90.0 if kind == "tlp" else 45.0]),
+                          line_length=np.array([length]), offset=np.zeros((1, 6)))
