@@ -8,7 +8,8 @@ resident memory of that process:
 - bem cold: Capytaine, with an empty BEM cache (the BEM solve included);
 - bem warm: Capytaine again, the same cache now holding this hull.
 
-Usage: ``python benchmarks/bench_evaluate.py [--repeats 5] [--cold-repeats 1]``; prints medians.
+Usage: ``python benchmarks/bench_evaluate.py [--repeats 5] [--cold-repeats 1] [--analytic-only]``;
+prints medians.
 """
 
 from __future__ import annotations
@@ -49,14 +50,16 @@ def main(argv=None):
     parser.add_argument("--repeats", type=int, default=5, help="runs of the fast cases")
     parser.add_argument("--cold-repeats", type=int, default=1,
                         help="cold BEM runs (each solves 80 frequencies, minutes)")
+    parser.add_argument("--analytic-only", action="store_true", help="skip the BEM cases")
     args = parser.parse_args(argv)
-    runs = {"analytic": [], "bem cold": [], "bem warm": []}
+    runs = {"analytic": []} if args.analytic_only else {"analytic": [], "bem cold": [], "bem warm": []}
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(args.cold_repeats):
+        for i in range(0 if args.analytic_only else args.cold_repeats):
             runs["bem cold"].append(_child("bem", os.path.join(tmp, f"cache{i}.h5")))
         for _ in range(args.repeats):
             runs["analytic"].append(_child("analytic", os.path.join(tmp, "unused.h5")))
-            runs["bem warm"].append(_child("bem", os.path.join(tmp, "cache0.h5")))
+            if not args.analytic_only:
+                runs["bem warm"].append(_child("bem", os.path.join(tmp, "cache0.h5")))
     print(f"worked example (r 10 m, d 29.125 m, TLP): medians of {args.repeats} runs "
           f"({args.cold_repeats} for bem cold); load average {os.getloadavg()[0]:.1f}")
     print(f"{'case':<10} {'evaluate [s]':>13} {'imports [s]':>12} {'peak RSS [MB]':>14} {'acc [g]':>8}")
