@@ -448,15 +448,21 @@ def test_compiled_solve_matches_numpy_reference(warm, maxiter):
         v0 = np.where(rng.random(x.size) < 0.2, np.nan, ref0["v"] * rng.uniform(0.8, 1.2, x.size))
     sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w, h0=h0, v0=v0, maxiter=maxiter)
     ref = cat._solve_numpy(x, z, length, ea, w, h0, v0, maxiter=maxiter)
-    assert list(sol) == list(ref)
     regimes = set(ref["regime"])
     assert regimes == set(cat.REGIMES) and (maxiter > 3 or not ref["ok"].all())
+    _assert_same_outputs(sol, ref)
+
+
+def _assert_same_outputs(out, ref):
+    """Same keys, dtypes and shapes; integer, boolean and string outputs equal, floats to
+    ``KERNEL_RTOL``."""
+    assert list(out) == list(ref)
     for key, val in ref.items():
-        assert sol[key].dtype == val.dtype and sol[key].shape == val.shape, key
+        assert out[key].dtype == val.dtype and out[key].shape == val.shape, key
         if val.dtype.kind in "biU":
-            np.testing.assert_array_equal(sol[key], val, err_msg=key)
+            np.testing.assert_array_equal(out[key], val, err_msg=key)
         else:
-            assert _max_relative_difference(sol[key], val) <= KERNEL_RTOL, key
+            assert _max_relative_difference(out[key], val) <= KERNEL_RTOL, key
 
 
 def test_compiled_fairlead_force_matches_numpy_reference():
@@ -468,13 +474,7 @@ def test_compiled_fairlead_force_matches_numpy_reference():
                 length=length.reshape(40, 50), ea=ea.reshape(40, 50), w=w.reshape(40, 50))
     out = cat.fairlead_force_and_stiffness(**args)
     ref = cat._fairlead_numpy(**args)
-    assert list(out) == list(ref)
-    for key, val in ref.items():
-        assert out[key].dtype == val.dtype and out[key].shape == val.shape, key
-        if val.dtype.kind in "biU":
-            np.testing.assert_array_equal(out[key], val, err_msg=key)
-        else:
-            assert _max_relative_difference(out[key], val) <= KERNEL_RTOL, key
+    _assert_same_outputs(out, ref)
     one = cat.fairlead_force_and_stiffness(anchor=[0.0, 0.0, 0.0], fairlead=[30.0, 40.0, 150.0],
                                            length=200.0, **WIRE)
     assert one["force"].shape == (3,) and one["stiffness"].shape == (3, 3)
