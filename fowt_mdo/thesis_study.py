@@ -6,9 +6,10 @@ A :class:`ThesisStudy` runs the ten (class, depth, Hs) cases of Tracy (2007) lis
 - the full-factorial sweep of the thesis's grid (:mod:`fowt_mdo.study_sweep`) into
   ``<run_dir>/<case>/sweep/``, counting acceptable and Pareto designs under both stability
   conventions from one evaluation;
-- a modest NSGA-II run on the continuous design space into ``<run_dir>/<case>/nsga2/``
-  (default population 40 x 15 generations, :attr:`ThesisStudy.pop_size`; the problem
-  scripts keep their larger settings), for the hypervolume comparison with the sweep;
+- an NSGA-II run on the continuous design space into ``<run_dir>/<case>/nsga2/``
+  (default population 100 x 40 generations, :attr:`ThesisStudy.pop_size`: 4000
+  evaluations, fewer than the TLP grid's 5439; 90 s for the whole study), for the
+  hypervolume comparison with the sweep;
 
 and once the named thesis designs under both conventions (:mod:`fowt_mdo.validate`). Then
 :func:`fowt_mdo.study_report.write_report` writes ``report.md``, ``counts.csv`` and the
@@ -71,7 +72,7 @@ class ThesisStudy:
     name : str
         Names the run folder ``runs/<name>/``.
     pop_size, generations, seed : int
-        NSGA-II settings of every case (modest by default, to keep the study short).
+        NSGA-II settings of every case.
     workers : int
         Processes evaluating the tasks (1: all in this process).
     radii : tuple of float, optional
@@ -83,8 +84,8 @@ class ThesisStudy:
     """
 
     name: str = "thesis_study"
-    pop_size: int = 40
-    generations: int = 15
+    pop_size: int = 100
+    generations: int = 40
     seed: int = 1
     workers: int = 2
     radii: tuple | None = None

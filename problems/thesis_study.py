@@ -1,15 +1,15 @@
 """The thesis's whole full-factorial study: ten (class, depth, Hs) cases, one command.
 
 ``run_problem problems/thesis_study.py`` sweeps the thesis's grid for TLP, slack and taut
-moorings at 200 m and Hs 6 and 10 m, and TLP and slack at 60 m, runs a modest NSGA-II on
-each case (population 40 x 15 generations, for the hypervolume comparison), evaluates the
+moorings at 200 m and Hs 6 and 10 m, and TLP and slack at 60 m, runs NSGA-II on
+each case (population 100 x 40 generations, for the hypervolume comparison), evaluates the
 thesis's named designs, and writes ``report.md`` and ``counts.csv`` to ``runs/thesis_study/``
 (see :mod:`fowt_mdo.thesis_study`). ``--radii 8,12 --volumes 3`` gives a quick look.
 """
 
 from fowt_mdo.thesis_study import ThesisStudy, run
 
-study = ThesisStudy("thesis_study", pop_size=40, generations=15, seed=1, workers=2)
+study = ThesisStudy("thesis_study", seed=1, workers=2)
 
 if __name__ == "__main__":
     run(study)
