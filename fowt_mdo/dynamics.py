@@ -78,7 +78,8 @@ def natural_frequencies(omega, *, mass, added_mass, stiffness, modes=NATURAL_MOD
     Fixed-point iteration from ``A(w_max)``, with ``A_jj(w)`` interpolated linearly on the
     grid (held constant beyond its ends), all designs and modes together; a value leaves
     the iteration once it moves by less than ``tol`` (relative, absolute below 1 rad/s).
-    A mode without positive stiffness has no natural frequency: 0 is returned for it.
+    A mode without positive stiffness or positive mass (``M_jj + A_jj``) has no natural
+    frequency: 0 is returned for it.
     """
     w = np.asarray(omega, float)
     modes = list(modes)
@@ -96,6 +97,9 @@ def natural_frequencies(omega, *, mass, added_mass, stiffness, modes=NATURAL_MOD
         active = active[moving]
         if active.size == 0:
             break
+    # no natural frequency without positive mass either (a design whose ballast came out
+    # negative: infeasible, reported as such); not the 1e19 rad/s the floor would give
+    wn[m + _interp_rows(wn, w, a) <= 0.0] = 0.0
     return wn.reshape(n, k)
 
 

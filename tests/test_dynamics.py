@@ -27,6 +27,21 @@ def test_natural_frequency_solves_its_own_definition():
     assert wn == pytest.approx(0.5 * (lo + hi), rel=1e-8)
 
 
+def test_no_natural_frequency_without_positive_mass_or_stiffness():
+    """Negative mass (a design with negative ballast) or no stiffness: 0, not a huge number;
+    the other designs of the batch keep theirs."""
+    w = np.linspace(0.1, 4.0, 40)
+    a = np.zeros((3, w.size, 6, 6))
+    m = np.zeros((3, 6, 6))
+    c = np.zeros((3, 6, 6))
+    for dof in (SURGE, HEAVE, PITCH):
+        m[:, dof, dof] = [5.0e6, -5.0e6, 5.0e6]
+        c[:, dof, dof] = [3.0e7, 3.0e7, 0.0]
+    wn = dynamics.natural_frequencies(w, mass=m, added_mass=a, stiffness=c)
+    np.testing.assert_allclose(wn[0], np.sqrt(3.0e7 / 5.0e6), rtol=1e-12)
+    assert np.all(wn[1:] == 0.0)
+
+
 def test_single_dof_rms_matches_closed_form():
     """A damped oscillator under white noise S0: sigma^2 = pi S0 / (2 b c)."""
     w = np.linspace(1e-3, 60.0, 200001)
