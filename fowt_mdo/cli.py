@@ -182,7 +182,7 @@ def _dispatch(study, args) -> int:
 
 
 def _run_sweep(study, args) -> int:
-    from fowt_mdo.recorders import RunLock, RunLockedError, read_run
+    from fowt_mdo.recorders import read_run
     from fowt_mdo.report import format_table, report_table
     from fowt_mdo.study_sweep import RECORD as SWEEP_RECORD
     from fowt_mdo.study_sweep import run_sweep, summary_line
@@ -197,18 +197,9 @@ def _run_sweep(study, args) -> int:
         raise UsageError(f"{run_dir / SWEEP_RECORD} already holds a sweep; choose another "
                          "--run-dir")
     _prepare_folder(run_dir)
-    try:
-        lock = RunLock(run_dir).acquire()
-    except RunLockedError as err:
-        raise UsageError(str(err)) from None
-    log = _attach_log(run_dir)
-    try:
+    with _locked_and_logged(run_dir):
         summary = run_sweep(study, run_dir, radii=args.radii, listener=_sweep_progress,
                             n_volumes=N_VOLUMES if args.volumes is None else args.volumes)
-    finally:
-        logging.getLogger("fowt_mdo").removeHandler(log)
-        log.close()
-        lock.release()
     print(summary_line(summary))
     print(format_table(report_table(read_run(run_dir / SWEEP_RECORD).pareto)))
     print(f"record, summary.json, pareto.csv and plots in {run_dir}")
@@ -244,6 +235,20 @@ def _run(study, args) -> int:
     _prepare_folder(run_dir)
     if args.n2:
         return _write_n2(prob, run_dir)
+    with _locked_and_logged(run_dir):
+        try:
+            todo = _plan(study, args, prob, recorder, record)
+            if todo:
+                _optimise(prob, record)
+            _finish(study, record, run_dir)
+        finally:
+            _close(prob)
+    return 0
+
+
+@contextlib.contextmanager
+def _locked_and_logged(run_dir: Path):
+    """Hold the run folder's lock (taken: a usage error) and write ``run.log`` meanwhile."""
     from fowt_mdo.recorders import RunLock, RunLockedError
 
     try:
@@ -252,16 +257,11 @@ def _run(study, args) -> int:
         raise UsageError(str(err)) from None
     log = _attach_log(run_dir)
     try:
-        todo = _plan(study, args, prob, recorder, record)
-        if todo:
-            _optimise(prob, record)
-        _finish(study, record, run_dir)
+        yield
     finally:
-        _close(prob)
         logging.getLogger("fowt_mdo").removeHandler(log)
         log.close()
         lock.release()
-    return 0
 
 
 def _recorder(cls, study, record):
