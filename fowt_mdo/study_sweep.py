@@ -144,8 +144,6 @@ def evaluate_grid(study, grid, record, *, batch_size=BATCH_SIZE, listener=None) 
     pandas.DataFrame
         :meth:`ConventionTap.table` of the other stability convention.
     """
-    from openmdao.utils.om_warnings import DerivativesWarning
-
     prob = sweep_problem(study, grid, batch_size=batch_size)
     prob.driver.add_recorder(make_recorder(study, record))
     prob.setup()
@@ -155,13 +153,21 @@ def evaluate_grid(study, grid, record, *, batch_size=BATCH_SIZE, listener=None) 
     prob.driver.add_run_listener(tap)
     if listener is not None:
         prob.driver.add_batch_listener(listener)
+    run_driver_quietly(prob)
+    return tap.table()
+
+
+def run_driver_quietly(prob) -> None:
+    """``prob.run_driver()`` without OpenMDAO's no-partials warning (the physics declares no
+    partials and no driver here needs them), then ``prob.cleanup()`` whatever happened."""
+    from openmdao.utils.om_warnings import DerivativesWarning
+
     try:
-        with warnings.catch_warnings():  # the physics declares no partials; none are needed
+        with warnings.catch_warnings():
             warnings.simplefilter("ignore", DerivativesWarning)
             prob.run_driver()
     finally:
         prob.cleanup()
-    return tap.table()
 
 
 def run_sweep(study, run_dir, *, radii=None, n_volumes: int = N_VOLUMES,

@@ -34,7 +34,6 @@ import json
 import logging
 import os
 import time
-import warnings
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -196,11 +195,9 @@ def _validate(folder: Path) -> None:
 
 def run_nsga(study, folder, progress=None) -> None:
     """NSGA-II on ``study`` into ``folder/record.h5`` (no resume), with its ``pareto.csv``."""
-    from openmdao.utils.om_warnings import DerivativesWarning
-
     from fowt_mdo.recorders import read_run
     from fowt_mdo.report import report_table
-    from fowt_mdo.study_sweep import make_recorder
+    from fowt_mdo.study_sweep import make_recorder, run_driver_quietly
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -210,12 +207,7 @@ def run_nsga(study, folder, progress=None) -> None:
     study.set_fixed_inputs(prob)
     if progress is not None:
         prob.driver.add_generation_listener(lambda report: progress(study.pop_size))
-    try:
-        with warnings.catch_warnings():  # the physics declares no partials; none are needed
-            warnings.simplefilter("ignore", DerivativesWarning)
-            prob.run_driver()
-    finally:
-        prob.cleanup()
+    run_driver_quietly(prob)
     report_table(read_run(folder / "record.h5").pareto).to_csv(folder / "pareto.csv")
 
 
