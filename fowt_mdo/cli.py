@@ -154,6 +154,8 @@ def _run_checked(study, args) -> int:
         return _dispatch(study, args)
     except UsageError as err:
         return _fail(err, 2)
+    except _QuietExit as stop:
+        return stop.code
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted; the record resumes with --resume", file=sys.stderr)
         return 130
@@ -170,15 +172,36 @@ def _dispatch(study, args) -> int:
     if not isinstance(study, Study):  # a ThesisStudy (problems/thesis_study.py)
         from fowt_mdo.thesis_study import run_cli
 
+        _not_under_mpirun("the thesis study (it starts its own worker processes)")
         try:
             return run_cli(study, args)
         except ValueError as err:
             raise UsageError(str(err)) from None
     if args.sweep:
+        _not_under_mpirun("--sweep (it batches the grid in one process)")
         return _run_sweep(study, args)
     if args.radii is not None or args.volumes is not None:
         raise UsageError("--radii and --volumes restrict a sweep: use them with --sweep")
     return _run(study, args)
+
+
+class _QuietExit(Exception):
+    """Leave with this exit code, printing nothing (the other MPI ranks of a refused run)."""
+
+    def __init__(self, code: int):
+        super().__init__(code)
+        self.code = code
+
+
+def _not_under_mpirun(what: str) -> None:
+    """Refuse ``what`` under ``mpirun -n N > 1``: rank 0 says why in one line, every rank
+    exits 2 (a run that every rank would repeat, writing the same folder)."""
+    from fowt_mdo import driver_mpi
+
+    if driver_mpi.world_size() > 1:
+        if driver_mpi.is_worker():
+            raise _QuietExit(2)
+        raise UsageError(f"{what} does not spread over MPI ranks: run it without mpirun")
 
 
 def _run_sweep(study, args) -> int:

@@ -110,3 +110,17 @@ def test_split_and_gathered_populations_record_as_one_process(tmp_path, monkeypa
     if np.isfinite(fail_above):
         failed = split.cases[split.cases["x"] > fail_above]
         assert len(failed) and failed["reason"].str.startswith("model run failed").all()
+
+
+@needs_mpi
+def test_sweep_under_mpirun_is_refused_in_one_line(tmp_path):
+    """A sweep does not spread over ranks: instead of every rank running it into the same
+    folder, rank 0 says so once and every rank exits 2, writing nothing."""
+    script = real_runs.write_script(tmp_path)
+    run_dir = tmp_path / "run"
+    proc = _mpirun(script, "--sweep", "--radii", "10", "--volumes", "1", "--run-dir", run_dir,
+                   timeout=120)
+    assert proc.returncode == 2
+    errors = [ln for ln in proc.stderr.splitlines() if "error:" in ln]
+    assert len(errors) == 1 and "--sweep" in errors[0] and "mpirun" in errors[0], proc.stderr
+    assert "Traceback" not in proc.stderr and not run_dir.exists()
