@@ -10,8 +10,9 @@ contraction to FMA, no reassociation):
 
 - Hankel's expansion (``x >= 12``) with the truncations of :func:`.bessel_batch._hankel_start`
   and the upward recurrence of :func:`.bessel_batch.cosine_transform`; the power-series values
-  (``x < 12``, a few modes per row) are computed beforehand by
-  :func:`.bessel_batch.series_transform` and written over them, as in the numpy code;
+  (``x < 12``, a few modes per row) written over them, as in the numpy code: formed inside
+  :func:`section_grams_hulls` by :func:`.series_kernels.series_transform` (the numpy
+  reference path computes them with :func:`.bessel_batch.series_transform`);
 - ``sin x, cos x`` by the Cody-Waite reduction and fdlibm kernels of :func:`.bessel_batch.sincos`
   (bit for bit);
 - ``K_1/K_0`` from the fitted pieces of :func:`.bessel_batch._fitted_ratio` below 15 (``frexp``
