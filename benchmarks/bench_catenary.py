@@ -29,6 +29,7 @@ import numpy as np
 from moorpy.Catenary import catenary as moorpy_catenary
 
 from fowt_mdo import catenary as cat
+from fowt_mdo import catenary_reference as numpy_ref
 
 logger = logging.getLogger("bench_catenary")
 
@@ -56,7 +57,7 @@ def make_lines(n, seed=0):
     zs = rng.uniform(60.0, 200.0, m) - rng.uniform(0.0, 30.0, m)
     xs = zs * rng.uniform(1.0, 3.0, m)
     taut = _string_length(xs, zs, rng.uniform(20.0, 150.0, m) * TONNE_FORCE, *WIRE)
-    loose = xs + cat._hanging_length(zs, *WIRE) - 1.0
+    loose = xs + numpy_ref.hanging_length(zs, *WIRE) - 1.0
     ls = taut + rng.uniform(0.0, 1.0, m) ** 2 * (loose - taut)
     # taut polyester at 45 deg
     k = n - 2 * m

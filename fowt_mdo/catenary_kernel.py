@@ -1,6 +1,6 @@
 """Compiled (numba) kernel of :mod:`fowt_mdo.catenary`: the whole solve, one line at a time.
 
-The numpy :func:`.catenary._solve_numpy` costs ~50 numpy calls per solve whatever the
+The numpy :func:`.catenary_reference.solve` costs ~50 numpy calls per solve whatever the
 number of lines (~1 ms for the 3-4 lines of one design), while the mooring statics call it
 at every Newton iterate. :func:`solve_lines` does, per line in one compiled loop, what the
 numpy code does over arrays: the classification (:func:`.catenary._feasible`,

@@ -14,7 +14,7 @@ Tolerances
 * MoorPy's analytic stiffness (inverse of its Jacobian at its last iterate):
   ``1e-4`` of the largest entry.
 * Own central differences: ``1e-6`` of the largest entry.
-* Compiled kernel against the numpy reference (``_solve_numpy``): ``1e-12`` relative
+* Compiled kernel against the numpy reference (:mod:`fowt_mdo.catenary_reference`): ``1e-12`` relative
   per entry, NaN patterns and integer/boolean/string outputs equal (measured:
   bit-identical).
 """
@@ -30,6 +30,7 @@ import pytest
 from moorpy.Catenary import catenary as moorpy_catenary
 
 from fowt_mdo import catenary as cat
+from fowt_mdo import catenary_reference as numpy_ref
 
 # line properties of fowt_mdo.mooring_lines (MoorPy wire / polyester at MBL 3050 t)
 WIRE = {"ea": 2.84e9, "w": 1197.0}
@@ -55,7 +56,7 @@ def _moorpy(x, z, length, ea, w, tol=MOORPY_TOL):
 def _length_for_tension(x, z, tension, ea, w):
     """Unstretched length giving fairlead tension ``tension`` (bisection on solve)."""
     lo = np.hypot(x, z) / (1.0 + tension / ea) * 0.5
-    hi = x + cat._hanging_length(z, ea, w)
+    hi = x + numpy_ref.hanging_length(z, ea, w)
     for _ in range(64):
         mid = 0.5 * (lo + hi)
         tight = cat.solve(span=x, height=z, length=mid, ea=ea, w=w)["tension"] > tension
@@ -80,7 +81,7 @@ def _slack_lines(rng, depth, n=100):
     """Wire at 45 deg chords, fairlead 0-30 m deep, pretension 20-150 t (above w L_h)."""
     ea, w = WIRE["ea"], WIRE["w"]
     z = depth - rng.uniform(0.0, 30.0, n)
-    t_min = 1.05 * w * cat._hanging_length(z, ea, w)
+    t_min = 1.05 * w * numpy_ref.hanging_length(z, ea, w)
     tension = np.maximum(rng.uniform(20.0, 150.0, n) * TONNE_FORCE, t_min)
     return z, z, _length_for_tension(z, z, tension, ea, w), ea, w
 
@@ -99,7 +100,7 @@ def _touchdown_lines(rng, n=100):
     z = rng.uniform(40.0, 200.0, n)
     x = z * rng.uniform(1.0, 8.0, n)
     chord = np.hypot(x, z)
-    length = chord + rng.uniform(0.05, 0.98, n) * (x + cat._hanging_length(z, ea, w) - chord)
+    length = chord + rng.uniform(0.05, 0.98, n) * (x + numpy_ref.hanging_length(z, ea, w) - chord)
     return x, z, length, ea, w
 
 
@@ -172,7 +173,7 @@ def test_vertical_taut_line():
 def test_fully_slack_line_hangs_vertically():
     """X <= L - L_h: H = 0, V = w L_h, Z = L_h + w L_h^2/(2 EA); MoorPy profile 4."""
     ea, w, z = WIRE["ea"], WIRE["w"], 180.0
-    l_h = cat._hanging_length(z, ea, w)
+    l_h = numpy_ref.hanging_length(z, ea, w)
     assert l_h + w * l_h**2 / (2.0 * ea) == pytest.approx(z, rel=1e-14)
     x, length = np.array([0.0, 100.0, 300.0]), 600.0
     sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w)
@@ -189,12 +190,12 @@ def test_fully_slack_line_hangs_vertically():
 def test_slack_limit_is_continuous():
     """Just past the fully slack span the touchdown solution tends to H = 0, V = w L_h."""
     ea, w, z, length = WIRE["ea"], WIRE["w"], 180.0, 600.0
-    x0 = length - cat._hanging_length(z, ea, w)
+    x0 = length - numpy_ref.hanging_length(z, ea, w)
     x = x0 + np.array([1e-4, 1e-3, 1e-2, 1e-1, 1.0])
     sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w)
     assert sol["ok"].all() and list(sol["regime"]) == ["touchdown"] * 5
     assert np.all(np.diff(sol["h"]) > 0.0) and sol["h"][0] < 1e-3 * w * z
-    np.testing.assert_allclose(sol["v"][:2], w * cat._hanging_length(z, ea, w), rtol=1e-6)
+    np.testing.assert_allclose(sol["v"][:2], w * numpy_ref.hanging_length(z, ea, w), rtol=1e-6)
 
 
 def test_line_too_short_is_taut_and_elastic():
@@ -202,7 +203,7 @@ def test_line_too_short_is_taut_and_elastic():
     x, z, length, ea, w = 300.0, 400.0, 250.0, WIRE["ea"], WIRE["w"]
     sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w)
     assert sol["ok"] and sol["regime"] == "suspended"
-    xs, zs, *_ = cat.profile(sol["h"], sol["v"], length, ea, w)
+    xs, zs, *_ = numpy_ref.profile(sol["h"], sol["v"], length, ea, w)
     assert abs(xs - x) < 1e-9 and abs(zs - z) < 1e-9
     assert sol["tension"] == pytest.approx(ea * (500.0 / length - 1.0), rel=1e-4)
     h_ref, v_ref, _, _ = _moorpy(x, z, length, ea, w, tol=1e-10)
@@ -417,7 +418,7 @@ def _mixed_lines(rng, n=4000):
     w = np.where(rng.random(n) < 0.05, 0.0, 10.0 ** rng.uniform(0.0, 3.5, n))
     chord = np.hypot(x, z)
     # L from strained (0.9 chord) through taut and touchdown to fully slack (X + 1.5 L_h)
-    length = chord + rng.uniform(-0.1, 1.5, n) * (x + cat._hanging_length(z, ea, w) - chord)
+    length = chord + rng.uniform(-0.1, 1.5, n) * (x + numpy_ref.hanging_length(z, ea, w) - chord)
     length[w == 0.0] = chord[w == 0.0] * rng.uniform(0.9, 1.1, int((w == 0.0).sum()))
     bad = rng.random(n) < 0.03
     for arr, val in zip((x, z, length, ea, w), (-1.0, 0.0, np.nan, -1.0, np.inf)):
@@ -442,12 +443,12 @@ def test_compiled_solve_matches_numpy_reference(warm, maxiter):
     x, z, length, ea, w = _mixed_lines(np.random.default_rng(11))
     h0 = v0 = None
     if warm:
-        ref0 = cat._solve_numpy(x, z, length, ea, w)
+        ref0 = numpy_ref.solve(x, z, length, ea, w)
         rng = np.random.default_rng(12)
         h0 = ref0["h"] * rng.uniform(0.5, 1.5, x.size)
         v0 = np.where(rng.random(x.size) < 0.2, np.nan, ref0["v"] * rng.uniform(0.8, 1.2, x.size))
     sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w, h0=h0, v0=v0, maxiter=maxiter)
-    ref = cat._solve_numpy(x, z, length, ea, w, h0, v0, maxiter=maxiter)
+    ref = numpy_ref.solve(x, z, length, ea, w, h0, v0, maxiter=maxiter)
     regimes = set(ref["regime"])
     assert regimes == set(cat.REGIMES) and (maxiter > 3 or not ref["ok"].all())
     _assert_same_outputs(sol, ref)
@@ -473,7 +474,7 @@ def test_compiled_fairlead_force_matches_numpy_reference():
     args = dict(anchor=anchor.reshape(40, 50, 3), fairlead=fairlead.reshape(40, 50, 3),
                 length=length.reshape(40, 50), ea=ea.reshape(40, 50), w=w.reshape(40, 50))
     out = cat.fairlead_force_and_stiffness(**args)
-    ref = cat._fairlead_numpy(**args)
+    ref = numpy_ref.fairlead_force_and_stiffness(**args)
     _assert_same_outputs(out, ref)
     one = cat.fairlead_force_and_stiffness(anchor=[0.0, 0.0, 0.0], fairlead=[30.0, 40.0, 150.0],
                                            length=200.0, **WIRE)
