@@ -6,7 +6,7 @@ tendons at 488 t, sea states Hs 6 and 10 m. One run
 1. evaluates it with :func:`fowt_mdo.evaluate.evaluate_designs` (analytic hydrodynamics):
    first (cold) call in this process, then the median of ``--our-repeats`` calls;
 2. evaluates it with RAFT (``openraft``, optional: ``pip install -e '.[bench]'``) on copies of
-   ``shared/reference/raft/TracyTLP_strip.yaml`` (strip theory) and ``TracyTLP_hams.yaml``
+   ``benchmarks/raft/TracyTLP_strip.yaml`` (strip theory) and ``TracyTLP_hams.yaml``
    (HAMS BEM via pyHAMS) with our load cases -- turbine operating at 11 m/s, no turbulence,
    our Pierson-Moskowitz sea as RAFT's JONSWAP with gamma 1 at its peak period -- timed the
    same way (``--repeats``), plus one untimed strip run with our tendon EA;
@@ -16,7 +16,8 @@ tendons at 488 t, sea states Hs 6 and 10 m. One run
 It prints time ratios, natural frequencies and RMS responses side by side and the modelling
 differences, and writes them as markdown (``--md``, default ``benchmarks/results_peers.md``).
 A benchmark, not a test: nothing is asserted; a missing RAFT or pyHAMS is reported and skipped.
-The shared RAFT inputs are read-only; edited copies go to a temporary directory (``--keep``).
+The RAFT inputs in ``benchmarks/raft/`` are read-only; edited copies go to a temporary directory
+(``--keep``).
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ from fowt_mdo.waves import PM_BETA
 RADIUS, DRAFT, DEPTH, TENSION_T = 10.0, 29.125, 200.0, 488.0
 HS = (6.0, 10.0)
 HERE = Path(__file__).resolve().parent
-RAFT_DIR = HERE.parents[1] / "shared" / "reference" / "raft"
+RAFT_DIR = HERE / "raft"
 VARIANTS = {"strip": "TracyTLP_strip.yaml", "hams": "TracyTLP_hams.yaml", "strip_ea": "TracyTLP_strip.yaml"}
 TIMED = ("strip", "hams")  # strip_ea: one untimed sensitivity run, RAFT strip with our tendon EA
 LABEL = {"ours": "fowt_mdo", "strip": "RAFT strip", "hams": "RAFT HAMS", "strip_ea": "RAFT strip, our EA",
@@ -200,7 +201,7 @@ def coupled_natural_frequencies(mass, added_mass, stiffness, iterations=50):
 
 # ---------------------------------------------------------------------------- RAFT
 def raft_design(path):
-    """The shared RAFT input with its load cases replaced by this project's two cases."""
+    """The RAFT input with its load cases replaced by this project's two cases."""
     with open(path) as f:
         design = yaml.safe_load(f)
     keys = ["wind_speed", "wind_heading", "turbulence", "turbine_status", "yaw_misalign",
@@ -251,7 +252,7 @@ def with_tendon_ea(design, ea):
 
 
 def run_raft(variant, repeats, work):
-    """RAFT on one shared input (edited copy); a dict of results, or a string saying why not."""
+    """RAFT on one input of ``RAFT_DIR`` (edited copy); a dict of results, or a string saying why not."""
     try:
         import raft
     except ImportError:

@@ -79,8 +79,9 @@ Hard cases
 Implementation
 --------------
 :func:`solve` and :func:`fairlead_force_and_stiffness` run the compiled per-line kernel
-:mod:`fowt_mdo.catenary_kernel` (bit-identical to the numpy code kept as the reference,
-:mod:`fowt_mdo.catenary_reference`; figures there): ~30 us instead of ~1 ms for
+:mod:`fowt_mdo.catenary_kernel` (the numpy code kept as its reference,
+:mod:`fowt_mdo.catenary_reference`, agrees with it to a few ulp of the line's force scale;
+figures there): ~30 us instead of ~1 ms for
 the 4 lines of one design, 1.0 instead of 2.6 ms for 1024 lines.
 
 References

@@ -15,10 +15,12 @@ Decisions
 * The same formulas in the same operation order, no fast-math (no FMA contraction, no
   reassociation); ``np.maximum``/``np.minimum``/``np.clip`` by :func:`_max`, :func:`_min`
   with numpy's NaN propagation; ``t**3`` as ``t ** 3.0`` (``pow``, as numpy's ``power``),
-  ``t**2`` as ``t * t`` (numpy's ``square``). numba calls the same libm ``log``, ``exp``,
-  ``log1p``, ``hypot``, ``pow`` as numpy on this machine (numpy has no AVX2 kernels for
-  them in float64; checked bit for bit on 1e6 arguments), so the results are bit-identical
-  to the numpy path (``tests/test_catenary.py`` compares them over all regimes).
+  ``t**2`` as ``t * t`` (numpy's ``square``). numba calls the C library's ``log``, ``exp``,
+  ``log1p``, ``pow``; numpy calls the same functions on CPUs without AVX-512, where the
+  two paths give the same bits, but its own SIMD versions on AVX-512 CPUs, which differ
+  in the last bit. ``tests/test_catenary.py`` therefore compares them to stated bounds in
+  ulp of each output's scale (forces: of ``T + EA``), and checks that the bounds hold
+  against a numpy formulation whose transcendentals are one ulp off.
 * Each line is iterated alone, so a line's result does not depend on the others.
 * The outputs are allocated in the kernel and returned as a tuple; the regime is an int8
   code, turned into strings by the caller.
@@ -35,8 +37,8 @@ Measured (2-core AMD EPYC, znver1, numba 0.68; medians, numpy path -> kernel):
 ``fairlead_force_and_stiffness`` 4 lines 1.16 ms -> 42 us, 1024 lines 2.95 -> 1.06 ms;
 ``mooring.at_offset`` one design 2.70 -> 0.61 ms ('tlp'), 1.88 -> 0.61 ms ('slack'),
 256 designs 6.5 -> 3.7 ms ('tlp'), 5.2 -> 3.3 ms ('slack'). Over 100 000 random lines of
-all regimes (cold, warm-started, ``maxiter = 3``) every output is bit-identical to the
-numpy path (max difference 0). ``cache=True`` stores the compiled code in
+all regimes (cold, warm-started, ``maxiter = 3``) every output was identical to the
+numpy path on that CPU (AVX2). ``cache=True`` stores the compiled code in
 ``__pycache__``: the first call in a new environment compiles it (6.4 s, ``solve`` and
 ``fairlead_force_and_stiffness``), later processes load it (0.46 s at the first call).
 """

@@ -3,8 +3,9 @@
 The equations, the Newton iteration, the initial guesses and the limiting cases are those
 of the :mod:`fowt_mdo.catenary` module docstring, evaluated over whole arrays with numpy.
 :mod:`fowt_mdo.catenary_kernel` repeats these formulas line by line in the same operation
-order; ``tests/test_catenary.py`` checks that the two agree (bit for bit in practice, to
-1e-12 relative by the test) over random lines of every regime. Nothing in the model calls
+order; ``tests/test_catenary.py`` checks that the two agree over random lines of every
+regime to bounds of a few ulp of the force scale (not bit for bit: numpy's SIMD
+transcendentals on AVX-512 CPUs differ from the C library's in the last bit). Nothing in the model calls
 this module: it is kept so that the compiled code has an independent, readable reference.
 """
 

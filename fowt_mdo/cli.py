@@ -21,7 +21,8 @@ Decisions:
 
 - An existing record is never overwritten: without ``--resume`` the run refuses (use
   ``--resume`` to continue it, ``--run-dir`` for a new one). ``--resume`` on a folder
-  without a record starts a new run (a run killed before its first generation left none).
+  without a record is a usage error (a mistyped folder must not start a new run; a run
+  killed before its first generation left none: start it again without ``--resume``).
 - ``--resume`` may raise ``--generations`` (the run continues the same search); any other
   change of the study refuses, as does a record of another problem.
 - ``--n2`` writes ``n2.html`` in the run folder and stops, like ``openmdao n2``.
@@ -46,6 +47,8 @@ import sys
 import tempfile
 import warnings
 from pathlib import Path
+
+from fowt_mdo import console
 
 logger = logging.getLogger("fowt_mdo.cli")
 PROG = "run_problem"
@@ -90,6 +93,11 @@ def _radii(text: str) -> list:
             from None
     if not values or any(not v > 0 for v in values):
         raise argparse.ArgumentTypeError(f"radii must be positive numbers [m], got {text!r}")
+    from fowt_mdo.criteria import range_error
+
+    beyond = next(filter(None, (range_error("radius", v) for v in values)), None)
+    if beyond:
+        raise argparse.ArgumentTypeError(f"radius {beyond}")
     return values
 
 
@@ -146,8 +154,8 @@ def _fail(err, code) -> int:
 def _run_checked(study, args) -> int:
     from openmdao.utils.om_warnings import DerivativesWarning
 
-    _setup_logging()
-    _LOG_FILE.clear()
+    console.setup_logging()
+    console.LOG_FILE.clear()
     # the physics components declare no partials; a gradient-free driver needs none
     warnings.filterwarnings("ignore", category=DerivativesWarning)
     try:
@@ -161,7 +169,7 @@ def _run_checked(study, args) -> int:
         return 130
     except Exception as err:  # last resort: one line, the traceback goes to run.log
         logger.debug("internal error", exc_info=True)
-        where = f" (traceback in {_LOG_FILE[0]})" if _LOG_FILE else ""
+        where = f" (traceback in {console.LOG_FILE[0]})" if console.LOG_FILE else ""
         return _fail(f"{type(err).__name__}: {err}{where}", 1)
 
 
@@ -255,6 +263,9 @@ def _run(study, args) -> int:
     if driver_mpi.is_worker():  # mpirun ranks > 0 evaluate rank 0's designs, write nothing
         prob.run_driver()
         return 0
+    if args.resume and not record.exists():  # before anything is written
+        raise UsageError(f"--resume: {run_dir} holds no record to continue; start the run "
+                         "without --resume, or give the right --run-dir")
     _prepare_folder(run_dir)
     if args.n2:
         return _write_n2(prob, run_dir)
@@ -278,7 +289,7 @@ def _locked_and_logged(run_dir: Path):
         lock = RunLock(run_dir).acquire()
     except RunLockedError as err:
         raise UsageError(str(err)) from None
-    log = _attach_log(run_dir)
+    log = console.attach_log(run_dir)
     try:
         yield
     finally:
@@ -322,8 +333,6 @@ def _plan(study, args, prob, recorder, record: Path) -> bool:
 
     remove_stale_temp(record)
     if not record.exists():
-        if args.resume:
-            logger.info("no record in %s yet: starting a new run", record.parent)
         return True
     if not args.resume:
         raise UsageError(f"{record} already holds a run; continue it with --resume, or "
@@ -380,7 +389,7 @@ def _close(prob) -> None:
 
 
 def _progress(report) -> None:
-    logger.info("generation %d/%d  evaluations %d  feasible %d  front %d  elapsed %s  ETA %s",
+    logger.info("generation %d/%d  evaluations %d  acceptable %d  front %d  elapsed %s  ETA %s",
                 report.generation, report.n_generations, report.n_eval, report.n_feasible,
                 report.front_size, _clock(report.elapsed), _clock(report.eta))
 
@@ -407,65 +416,3 @@ def _finish(study, record: Path, run_dir: Path) -> None:
           f"acceptable, {len(table)} on the Pareto front ({run.metadata['status']})")
     print(format_table(table))
     print(f"record, pareto.csv and plots in {run_dir}")
-
-
-_LOG_FILE: list = []
-
-
-class _StderrHandler(logging.StreamHandler):
-    """Progress to whatever ``sys.stderr`` is at the time (pytest and notebooks swap it)."""
-
-    @property
-    def stream(self):
-        return sys.stderr
-
-    @stream.setter
-    def stream(self, value):
-        pass
-
-
-def _setup_logging() -> None:
-    root = logging.getLogger("fowt_mdo")
-    if not any(isinstance(h, _StderrHandler) for h in root.handlers):
-        handler = _StderrHandler()
-        handler.setFormatter(logging.Formatter("%(asctime)s %(message)s", "%H:%M:%S"))
-        handler.setLevel(logging.INFO)
-        root.addHandler(handler)
-    root.setLevel(logging.DEBUG)
-
-
-def _run_log_filter(record: logging.LogRecord) -> bool:
-    """run.log: everything from the run machinery, INFO and above from the physics."""
-    return record.levelno >= logging.INFO or record.name.startswith(_DEBUG_LOGGERS)
-
-
-_DEBUG_LOGGERS = ("fowt_mdo.cli", "fowt_mdo.driver", "fowt_mdo.recorders", "fowt_mdo.study")
-
-
-class _RunLogHandler(logging.FileHandler):
-    """run.log that falls silent when the disk is full instead of printing tracebacks
-    (the run itself reports the full disk, in one line)."""
-
-    failed = False
-
-    def emit(self, record):
-        if not self.failed:
-            super().emit(record)
-
-    def handleError(self, record):  # noqa: N802 -- logging's name
-        self.failed = True
-
-    def close(self):
-        with contextlib.suppress(OSError):
-            super().close()
-
-
-def _attach_log(run_dir: Path) -> logging.Handler:
-    path = run_dir / "run.log"
-    handler = _RunLogHandler(path)
-    handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(levelname)s %(message)s"))
-    handler.setLevel(logging.DEBUG)
-    handler.addFilter(_run_log_filter)
-    logging.getLogger("fowt_mdo").addHandler(handler)
-    _LOG_FILE[:] = [os.fspath(path)]
-    return handler

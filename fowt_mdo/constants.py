@@ -8,7 +8,8 @@ Sources
 [T]  C. Tracy, *Parametric Design of Floating Wind Turbines*, S.M. thesis, MIT, 2007.
 [J]  J. Jonkman et al., *Definition of a 5-MW Reference Wind Turbine for Offshore System
      Development*, NREL/TP-500-38060, 2009.
-[R]  ``shared/reference/README.md`` of this project (constants that reproduce [T]).
+[R]  ``fowt_mdo/data/README.md`` (the constants that reproduce [T]'s closed-form numbers;
+     evidence in ``fowt_mdo/data/thesis_example.yaml``, ``inferred_constants``).
 """
 
 from __future__ import annotations

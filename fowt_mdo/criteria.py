@@ -116,6 +116,20 @@ def reason_text(margins_row, flags_row, *, details=()) -> str:
     return "; ".join(p for p in dict.fromkeys(parts) if p)
 
 
+#: inputs with an upper end of the model's range [m] (beyond it an input is rejected)
+RANGE_LIMITS = {"water_depth": K.MAX_WATER_DEPTH, "radius": K.MAX_HULL_RADIUS}
+
+
+def range_error(name: str, value) -> str | None:
+    """Why ``value`` [m] of input ``name`` (a key of :data:`RANGE_LIMITS`) is beyond the
+    model's range, or None: the one message of :mod:`fowt_mdo.evaluate` and
+    :class:`fowt_mdo.study.Study`."""
+    limit = RANGE_LIMITS[name]
+    if float(value) > limit:
+        return f"{float(value):g} m beyond the model's range (at most {limit:g} m)"
+    return None
+
+
 def invalid_input(*, radius, draft, depth, tension, hs) -> np.ndarray:
     """True where a design's inputs are outside what the model accepts (non-positive, NaN,
     draft >= depth, depth or radius beyond the model's range)."""

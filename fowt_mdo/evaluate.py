@@ -9,10 +9,12 @@ batches (one ``run_model`` per batch), optionally in several worker processes
 
 Input columns: ``radius_m, draft_m, water_depth_m, mooring, line_tension_t, line_angle_deg,
 hs_m``; any other column (e.g. ``case``) is passed through, first. A row with bad input
-(non-positive or NaN number, draft >= depth, unknown mooring) is reported (one line naming the
-row and the field), written with ``acceptable = False`` and the reason, and the other rows are
-still evaluated. Units: ``_t`` columns are metric tonnes (tensions are tonnes-force,
-N / (1000 g)); ``displacement_t`` is the displaced *mass* rho pi r^2 d (the thesis's Pareto
+(non-positive or NaN number, draft >= depth, depth or radius beyond the model's range, unknown
+mooring) is reported (one line naming the field and, from the command line, the row's line in
+the file; the header is line 1), written with ``acceptable = False`` and the reason, and the
+other rows are still evaluated; the command line ends with one line: rows, acceptable, output.
+Units: ``_t`` columns are metric tonnes (tensions are tonnes-force, N / (1000 g));
+``displacement_t`` is the displaced *mass* rho pi r^2 d (the thesis's Pareto
 tables print pi r^2 d in m^3 under that name).
 """
 
@@ -27,7 +29,7 @@ from functools import lru_cache
 import numpy as np
 import pandas as pd
 
-from fowt_mdo import criteria
+from fowt_mdo import console, criteria
 from fowt_mdo.constants import (
     DOFS,
     MAX_HULL_RADIUS,
@@ -131,10 +133,10 @@ def _row_error(i, rec) -> RowError | None:
             return RowError(i, f, f"must be finite, got {rec[f]}")
         if v <= 0.0:
             return RowError(i, f, f"must be positive, got {v:g}")
-    for f, limit in (("water_depth_m", MAX_WATER_DEPTH), ("radius_m", MAX_HULL_RADIUS)):
-        if float(rec[f]) > limit:
-            return RowError(i, f, f"{float(rec[f]):g} m beyond the model's range (at most "
-                            f"{limit:g} m)")
+    for f, name in (("water_depth_m", "water_depth"), ("radius_m", "radius")):
+        beyond = criteria.range_error(name, rec[f])
+        if beyond:
+            return RowError(i, f, beyond)
     if float(rec["draft_m"]) >= float(rec["water_depth_m"]):
         return RowError(i, "draft_m", f"draft {float(rec['draft_m']):g} m must be less than "
                         f"water depth {float(rec['water_depth_m']):g} m")
@@ -269,11 +271,49 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
     return pd.DataFrame({**{c: df[c] for c in extra + list(INPUT_COLUMNS)}, **out}, index=df.index)
 
 
+def _help_epilog() -> str:
+    from fowt_mdo.study import LINE_ANGLE_DEG
+
+    angles = ", ".join(f"{v:g} {k}" for k, v in LINE_ANGLE_DEG.items())
+    return "\n".join((
+        "required columns (one row per design and sea state; other columns pass through):",
+        f"  radius_m        hull radius [m], at most {MAX_HULL_RADIUS:g}",
+        "  draft_m         draft [m], less than water_depth_m",
+        f"  water_depth_m   water depth [m], at most {MAX_WATER_DEPTH:g}",
+        f"  mooring         one of: {', '.join(MOORING_TYPES)}",
+        "  line_tension_t  pretension per line at zero offset [t] (tonnes-force)",
+        f"  line_angle_deg  line angle to the surface [deg], at most 90 (thesis: {angles})",
+        "  hs_m            significant wave height [m]",
+        "exit code: 0 every row evaluated, 1 some rows had bad input (each named by its line",
+        "in the file, written with acceptable=False and the reason), 2 unusable input"))
+
+
+def csv_line_numbers(path, n_rows: int) -> list[int]:
+    """The line of the file on which each of the ``n_rows`` data rows starts (the header is
+    line 1), skipping blank lines as ``pandas.read_csv`` does; ``row + 2`` if the file
+    cannot be matched row for row."""
+    import csv
+
+    lines = []
+    try:
+        with open(path, newline="") as fh:
+            reader = csv.reader(fh)
+            next(reader, None)
+            start = reader.line_num + 1
+            for record in reader:
+                if record and (len(record) > 1 or record[0].strip()):
+                    lines.append(start)
+                start = reader.line_num + 1
+    except (OSError, UnicodeDecodeError, csv.Error):
+        pass
+    return lines if len(lines) == n_rows else [i + 2 for i in range(n_rows)]
+
+
 def main(argv=None) -> int:
     """Command line: evaluate IN.csv, write OUT.csv; exit 1 if any row was bad, 2 on usage."""
-    parser = argparse.ArgumentParser(prog="python -m fowt_mdo.evaluate", description=__doc__
-                                     .splitlines()[0])
-    parser.add_argument("input", help="CSV of designs")
+    parser = console.OneLineParser(prog="fowt-evaluate", description=__doc__.splitlines()[0],
+                           epilog=_help_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("input", help="CSV of designs (columns below)")
     parser.add_argument("--out", required=True, help="CSV to write")
     parser.add_argument("--backend", default="analytic", choices=("analytic", "bem"),
                         help="hydrodynamics backend")
@@ -283,7 +323,7 @@ def main(argv=None) -> int:
     if args.workers < 1:
         print(f"error: --workers must be at least 1, got {args.workers}", file=sys.stderr)
         return 2
-    logging.basicConfig(level=logging.WARNING, format="%(message)s")
+    console.log_to_terminal()
     log.setLevel(logging.ERROR)  # bad rows are reported below, once, as errors
     try:
         df = pd.read_csv(args.input)
@@ -295,14 +335,19 @@ def main(argv=None) -> int:
         print(f"error: {args.input}: missing column(s): {', '.join(missing)}", file=sys.stderr)
         return 2
     errors = validate_rows(df)
+    lines = csv_line_numbers(args.input, len(df)) if errors else []
     for e in errors:
-        print(f"error: {args.input}: {e}", file=sys.stderr)
+        print(f"error: {args.input}: line {lines[e.row]}: {e.field}: {e.message}",
+              file=sys.stderr)
     result = evaluate_designs(df, hydro_backend=args.backend, workers=args.workers)
     try:
         result.to_csv(args.out, index=False)
     except OSError as exc:
         print(f"error: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
         return 2
+    bad = f", {len(errors)} with bad input" if errors else ""
+    print(f"{len(result)} rows evaluated, {int(result['acceptable'].sum())} acceptable{bad}: "
+          f"wrote {args.out}")
     return 1 if errors else 0
 
 

@@ -2,7 +2,7 @@
 
 A design is *Pareto-optimal* (non-dominated) in a set when no other design of the set is at
 least as good in every objective and strictly better in one. The thesis's Pareto counts
-(``reference/README.md``) are non-dominated sets among the *acceptable* designs of one
+(``fowt_mdo/data/README.md``) are non-dominated sets among the *acceptable* designs of one
 class; :func:`non_dominated` computes them with pymoo's ``NonDominatedSorting`` (its
 first front), which the tests check against the brute-force O(n^2) definition.
 

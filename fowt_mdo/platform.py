@@ -1,6 +1,7 @@
 """Platform sizing: steel shell, concrete ballast and mass properties of the cylinder.
 
-Tracy (2007) section 2.3.1-2.3.2, with the mass matrix made consistent (DESIGN.md item 2):
+Tracy (2007) section 2.3.1-2.3.2, with the mass matrix made consistent (the thesis's is not:
+misprint 7 in ``fowt_mdo/data/README.md``):
 all parts about one reference point, the centre of the waterplane, with parallel-axis terms.
 
 - steel shell: side wall and two end caps, area ``A = 2 pi r (r + d + fb)``, times the areal

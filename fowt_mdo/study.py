@@ -61,10 +61,11 @@ class Study:
     mooring : str
         ``"tlp"``, ``"slack"`` or ``"taut"``.
     water_depth, hs : float
-        Water depth [m] and significant wave height [m], fixed for the study.
+        Water depth [m] (at most 3000 m, the model's range) and significant wave height
+        [m], fixed for the study.
     radius, draft : tuple of float
-        Bounds (lower, upper) [m] of the hull radius and draft; the draft stays below the
-        water depth.
+        Bounds (lower, upper) [m] of the hull radius (at most 100 m) and draft; the draft
+        stays below the water depth.
     line_tension_t : tuple of float
         Bounds of the pretension per line at zero offset [t] (tonnes-force).
     line_angle_deg : float, optional
@@ -253,6 +254,11 @@ def _validate(s: Study) -> None:
     _positive("hs", s.hs, "m")
     for key, unit in (("radius", "m"), ("draft", "m"), ("line_tension_t", "t")):
         _bounds(key, getattr(s, key), unit)
+    for key, value, what in (("water_depth", s.water_depth, ""),
+                             ("radius", s.radius[1], "upper bound ")):
+        beyond = criteria.range_error(key, value)  # the range fowt-evaluate accepts
+        if beyond:
+            raise ValueError(f"{key}: {what}{beyond}")
     if s.draft[1] >= s.water_depth:
         raise ValueError(f"draft: upper bound {s.draft[1]:g} m is not below the water depth "
                          f"{s.water_depth:g} m")

@@ -4,7 +4,7 @@ Sentences that quote numbers are built from the study's own results; the explana
 the differences from the thesis (:func:`differences`) states the mechanisms, which do not
 depend on one run: different solvers, line properties, turbine and platform matrices,
 the stability convention, the unprinted pretension levels, and the thesis's misprints
-(``reference/README.md``).
+(``fowt_mdo/data/README.md``).
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ def header(plan, seconds: float) -> str:
         f"{plan.pop_size} x {plan.generations} generations, seed {plan.seed} "
         f"(`<case>/nsga2/record.h5`). Wall time of this session: {seconds:.0f} s on "
         f"{plan.workers} process(es).\n\n"
-        "Counts are given under both stability conventions (DESIGN.md item 3): `system` "
+        "Counts are given under both stability conventions (`fowt_mdo/hydrostatics.py`): `system` "
         "(our default, the turbine's weight counted in the C55 of the towing and operating "
         "stability constraints) and `thesis` (the platform's own C55, as Tracy evaluated "
         "them). The thesis's counts can only be compared with ours under its own "
@@ -201,7 +201,7 @@ def _catenary_shifts(tally: pd.DataFrame, *, top: int = 3) -> str:
 
 def validation_section(validation: pd.DataFrame) -> str:
     """One table per named design: quantity, thesis, ours, difference."""
-    out = ["Our evaluation of each named design of `reference/thesis_designs.csv` "
+    out = ["Our evaluation of each named design of `fowt_mdo/data/thesis_designs.csv` "
            "(`fowt_mdo.validate`, system convention; the acceptability rows under both "
            "conventions). `diff %` = (ours - thesis) / thesis.", ""]
     system = validation[validation.convention == "system"]
@@ -263,7 +263,7 @@ def differences() -> str:
    30 % (tables below), and the smallest acceleration of an acceptable design is about
    twice the thesis's. Closed-form quantities (ballast, volume, steel) agree within a few
    percent.
-6. **Misprints of the thesis** (`reference/README.md`): 382 and 328 acceptable printed for
+6. **Misprints of the thesis** (`fowt_mdo/data/README.md`): 382 and 328 acceptable printed for
    the same 60 m TLP set, 5436 beside 5439 designs; the dynamic pitch constraint written
    with 3 sigma but evaluated with 1 sigma (we use 1); the slamming arithmetic without the
    pitch factor (we keep it); table 9's tensions multiplied by the safety factor; the worked

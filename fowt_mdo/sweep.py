@@ -1,4 +1,4 @@
-"""The thesis's full-factorial design grid (Tracy 2007, sections 3-7; DESIGN.md section 3).
+"""The thesis's full-factorial design grid (Tracy 2007, sections 3-7; ``fowt_mdo/data/README.md``).
 
 Hulls: 37 radii, 4 to 22 m in 0.5 m steps, times 21 volumes evenly spaced from
 ``max(2000, 2 pi r^2)`` to ``min(15000, 50 pi r^2)`` m^3, draft ``V / (pi r^2)`` — 777 hulls,

@@ -1,7 +1,7 @@
 """The thesis's whole study in one command: ``run_problem problems/thesis_study.py``.
 
 A :class:`ThesisStudy` runs the ten (class, depth, Hs) cases of Tracy (2007) listed in
-``reference/README.md`` (:data:`CASES`). Per case it runs
+``fowt_mdo/data/README.md`` (:data:`CASES`). Per case it runs
 
 - the full-factorial sweep of the thesis's grid (:mod:`fowt_mdo.study_sweep`) into
   ``<run_dir>/<case>/sweep/``, counting acceptable and Pareto designs under both stability
@@ -339,6 +339,10 @@ def run_cli(plan: ThesisStudy, args) -> int:
 
     plan = dataclasses.replace(plan, **changes)
     run_dir = args.run_dir if args.run_dir is not None else Path("runs") / plan.name
+    if args.resume and not any(task_folder(run_dir, kind, case).exists()
+                               for kind, case, _ in plan.tasks() if case is not None):
+        raise ValueError(f"--resume: {run_dir} holds no run of this study to continue; start "
+                         "it without --resume, or give the right --run-dir")
     try:
         info = run_study(plan, run_dir, resume=args.resume)
     except FileExistsError as err:

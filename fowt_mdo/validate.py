@@ -1,10 +1,12 @@
 """Validation report: the thesis's worked example and named designs, thesis beside ours.
 
-``python -m fowt_mdo.validate [--out validation.csv]`` evaluates the designs of
-``thesis_designs.csv`` (a copy of ``shared/reference`` shipped in ``fowt_mdo/data``) at both
-sea states with the OpenMDAO model and prints, per quantity, the thesis's number, ours and
-the relative difference; the same table is written as CSV. Extra rows for the worked example
-come from ``thesis_example.yaml`` (steel mass, restoring, natural frequencies, free surface).
+``python -m fowt_mdo.validate [--full] [--out PATH]`` evaluates the designs of
+``thesis_designs.csv`` (shipped in ``fowt_mdo/data``, described in its README.md) at both
+sea states with the OpenMDAO model and prints a summary of a few lines (:func:`summary`);
+``--full`` prints, per quantity, the thesis's number, ours and the relative difference, and
+``--out PATH`` writes that table as CSV (nothing is written without it). Extra rows for
+the worked example come from ``thesis_example.yaml`` (steel mass, restoring, natural
+frequencies, free surface).
 
 The worked example's draft is taken on the thesis's volume grid (29.125 m, printed 29).
 "Displacement" is compared as pi r^2 d in m^3, which is what the thesis's tables print.
@@ -12,7 +14,6 @@ The worked example's draft is taken on the thesis's volume grid (29.125 m, print
 
 from __future__ import annotations
 
-import argparse
 import logging
 import sys
 from importlib import resources
@@ -40,13 +41,13 @@ DYNAMIC = (("nacelle_rms_acc_g", "nacelle_rms_acc_g"), ("rms_surge_m", "rms_surg
 
 
 def reference_designs() -> pd.DataFrame:
-    """The thesis's named designs (shipped copy of shared/reference/thesis_designs.csv)."""
+    """The thesis's named designs (``fowt_mdo/data/thesis_designs.csv``)."""
     with resources.files("fowt_mdo.data").joinpath("thesis_designs.csv").open() as fh:
         return pd.read_csv(fh)
 
 
 def reference_example() -> dict:
-    """The thesis's worked example (shipped copy of shared/reference/thesis_example.yaml)."""
+    """The thesis's worked example (``fowt_mdo/data/thesis_example.yaml``)."""
     text = resources.files("fowt_mdo.data").joinpath("thesis_example.yaml").read_text()
     return yaml.safe_load(text)
 
@@ -113,22 +114,63 @@ def run(stability_convention="system") -> pd.DataFrame:
     return compare(ours, ref, reference_example())
 
 
+#: quantities fixed by the hull, the ballast and the static mooring (the rest are dynamic)
+_STATIC_QUANTITIES = {c for c, _ in STATIC} | {"steel_mass_t", "c33_n_per_m",
+                                                "c55_platform_nm_per_rad", "cg_z_m"}
+#: the worked example's headline quantities in the summary: quantity -> label
+_HEADLINE = {"steel_mass_t": "steel mass", "c33_n_per_m": "C33",
+             "surge_offset_m": "surge offset", "pitch_offset_deg": "pitch offset",
+             "nacelle_rms_acc_g_hs6": "nacelle RMS acceleration Hs 6 m"}
+
+
+def summary(table: pd.DataFrame, convention: str) -> list[str]:
+    """A few lines on a :func:`run` table: agreement of static and dynamic quantities,
+    the worked example's headline numbers, acceptability."""
+    acceptable = table["quantity"].str.startswith("acceptable")
+    numbers = table[~acceptable]
+    lines = [f"thesis beside ours: {table['design'].nunique()} named designs at Hs 6 and 10 m, "
+             f"{len(numbers)} quantities (stability convention {convention!r})"]
+    static = numbers["quantity"].isin(_STATIC_QUANTITIES)
+    for name, part in (("static", numbers[static]), ("dynamic", numbers[~static])):
+        diff = part["diff_pct"].abs().dropna()
+        lines.append(f"  {name + ' quantities':<19} {len(diff):3d} compared: median |difference| "
+                     f"{diff.median():.0f} %, {int((diff <= 5.0).sum())} within 5 %")
+    example = numbers[numbers["design"] == "example_d200"].set_index("quantity")["diff_pct"]
+    lines.append("  worked example: " + ", ".join(
+        f"{label} {example[q]:+.1f} %" for q, label in _HEADLINE.items() if q in example))
+    ok = table[acceptable]
+    lines.append(f"  acceptable here: {int(ok['ours'].sum())} of {len(ok)} design-sea states "
+                 f"(the thesis: {int(ok['thesis'].sum())})")
+    return lines
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m fowt_mdo.validate",
-                                     description="thesis beside ours for the named designs")
-    parser.add_argument("--out", default="validation.csv", help="CSV to write")
+    from fowt_mdo import console
+
+    parser = console.OneLineParser(prog="python -m fowt_mdo.validate",
+                           description="thesis beside ours for the named designs: a summary, "
+                           "the full table with --full, the CSV with --out")
+    parser.add_argument("--full", action="store_true",
+                        help="also print the full table (design, quantity, thesis, ours, diff_pct)")
+    parser.add_argument("--out", metavar="PATH", help="write the full table as CSV to PATH")
     parser.add_argument("--convention", default="thesis", choices=("system", "thesis"),
                         help="stability convention for the 'acceptable' rows (default: thesis)")
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.WARNING, format="%(message)s")
+    console.log_to_terminal()
     table = run(args.convention)
-    with pd.option_context("display.width", 120, "display.max_rows", 1000):
-        print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    print("\n".join(summary(table, args.convention)))
+    if args.full:
+        with pd.option_context("display.width", 120, "display.max_rows", 1000):
+            print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    if args.out is None:
+        print("full table: --full; as CSV: --out PATH")
+        return 0
     try:
         table.to_csv(args.out, index=False)
     except OSError as exc:
         print(f"error: cannot write {args.out}: {exc.strerror or exc}", file=sys.stderr)
         return 2
+    print(f"wrote {args.out}")
     return 0
 
 

@@ -4,8 +4,11 @@
 >>> run.cases.query("acceptable").describe()         # doctest: +SKIP
 >>> run.pareto[["radius", "draft", "nacelle_rms_acc"]] # doctest: +SKIP
 
-Values are in the model's SI units (``run.metadata["variables"]`` lists them);
-:mod:`fowt_mdo.report` converts to the thesis's g and tonnes for tables and plots.
+Values are in the model's SI units under the model's names (``radius`` [m],
+``line_tension`` [N], ``displacement`` [kg], ``nacelle_rms_acc`` [m/s**2], ...):
+``run.units`` maps each column to its unit. ``pareto.csv`` and the printed tables are
+:func:`fowt_mdo.report.report_table` of these, in the thesis's g and tonnes with the unit
+in the name (``displacement_t``, ...). ``run.metadata`` is a plain dict.
 """
 
 from __future__ import annotations
@@ -30,14 +33,16 @@ class RunRecord:
     path : pathlib.Path
         The file read.
     metadata : dict
-        Root attributes (problem, specification, seed, status, last_generation, n_cases, ...)
-        and the ``/metadata`` group (constants, versions, driver, variables), JSON decoded.
+        A plain dict (not pandas): root attributes (problem, specification, seed, status,
+        last_generation, n_cases, ...) and the ``/metadata`` group (constants, versions,
+        driver, variables), JSON decoded.
     cases : pandas.DataFrame
         One row per evaluation, indexed by ``case_id``.
     pareto : pandas.DataFrame
         The rows of ``cases`` in the (final, once complete) Pareto set.
     generations : pandas.DataFrame
-        One row per completed generation (evaluations, feasible, front size, time).
+        One row per completed generation: evaluations ``n_eval`` and acceptable ones
+        ``n_feasible`` so far, ``front_size``, ``elapsed`` [s], ``time``.
     populations : pandas.DataFrame
         The surviving population of every generation (generation, case_id, rank, crowding).
     """
@@ -54,6 +59,20 @@ class RunRecord:
     def checkpoint(self) -> bytes:
         """Pickled pymoo algorithm after the last complete generation (b'' if none)."""
         return self._checkpoint
+
+    @property
+    def units(self) -> dict:
+        """Unit of each column of ``cases`` that has one, as OpenMDAO spells it (``"m"``,
+        ``"N"``, ``"kg"``, ``"m/s**2"``; ``eval_seconds``: ``"s"``). Margins and flags are
+        dimensionless and absent; :data:`fowt_mdo.report.REPORT_UNITS` converts to the
+        report's units."""
+        out = {}
+        for var in self.metadata["variables"].values():
+            if var.get("units"):
+                out.update(dict.fromkeys(var["columns"], var["units"]))
+        if "eval_seconds" in self.cases:
+            out["eval_seconds"] = "s"
+        return out
 
     @property
     def columns(self) -> dict:

@@ -14,9 +14,10 @@ Tolerances
 * MoorPy's analytic stiffness (inverse of its Jacobian at its last iterate):
   ``1e-4`` of the largest entry.
 * Own central differences: ``1e-6`` of the largest entry.
-* Compiled kernel against the numpy reference (:mod:`fowt_mdo.catenary_reference`): ``1e-12`` relative
-  per entry, NaN patterns and integer/boolean/string outputs equal (measured:
-  bit-identical).
+* Compiled kernel against the numpy reference (:mod:`fowt_mdo.catenary_reference`): a few
+  to a few million machine epsilons of each output's natural scale (forces of ``T + EA``),
+  chosen to cover a libm one ulp off (``tests/ulp_twin.py``; see ``KERNEL_BOUND``); NaN
+  patterns and integer/boolean/string outputs equal.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import sys
 import numpy as np
 import pytest
 from moorpy.Catenary import catenary as moorpy_catenary
+from ulp_twin import ulp_twin
 
 from fowt_mdo import catenary as cat
 from fowt_mdo import catenary_reference as numpy_ref
@@ -426,20 +428,56 @@ def _mixed_lines(rng, n=4000):
     return x, z, length, ea, w
 
 
-def _max_relative_difference(a, b):
-    """Max of ``|a - b| / max(|b|, tiny)`` where both are finite; NaN patterns must match."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    np.testing.assert_array_equal(np.isnan(a), np.isnan(b))
-    fin = np.isfinite(b)
-    return float(np.max(np.abs(a[fin] - b[fin]) / np.maximum(np.abs(b[fin]), 1e-300),
-                        initial=0.0))
+# Kernel against its numpy formulation: the same formulas in the same order, but numpy may
+# run its own SIMD exp/log/log1p/pow (AVX-512 CPUs) where the kernel calls the C library,
+# so the two agree to a tolerance, not bit for bit. The bounds are in units of the machine
+# epsilon ``EPS`` of each output's natural scale: a line's forces to that of ``T + EA``
+# (a last-bit change of the geometry moves the force by ~EA times it), the laid length to
+# that of ``L``, the 2x2 stiffness to that of ``max|k| + EA/L``. Measured against
+# numpy formulations whose transcendentals are one ulp off (``tests/ulp_twin.py``, six
+# seeds, 4000 lines each): forces <= 2, laid length <= 77, stiffness <= 2.0e5 EPS (the
+# stiffness is the inverse Jacobian at the last iterate, ~1e8-conditioned near touchdown).
+# The bounds leave a factor of ~8-20 over that; outputs that classify a line (regime,
+# convergence, touchdown, iterations) must be equal.
+EPS = np.finfo(float).eps
+KERNEL_BOUND = {"force": 16.0, "length": 1024.0, "stiffness": 4.0e6}  # in EPS of the scale
+FORCES = ("h", "v", "tension", "anchor_h", "anchor_v", "force")
 
 
-KERNEL_RTOL = 1.0e-12  # relative, per output entry; measured: 0 (bit-identical)
+def _kernel_bound(key, ref, ea, length):
+    """Allowed difference of output ``key`` (broadcast to its shape)."""
+    ea = np.where(np.isfinite(ea), np.abs(ea), 0.0)
+    length = np.where(np.isfinite(length), np.abs(length), 0.0)
+    val = ref[key]
+    if key in FORCES:
+        scale = np.abs(ref["tension"]) + ea
+    elif key == "laid_length":
+        scale = length
+    else:  # "k" (..., 2, 2), "stiffness" (..., 3, 3)
+        with np.errstate(over="ignore"):
+            scale = np.abs(val).max(axis=(-1, -2)) + ea / np.maximum(length, 1e-300)
+    scale = scale.reshape(scale.shape + (1,) * (val.ndim - scale.ndim))
+    kind = "force" if key in FORCES else "length" if key == "laid_length" else "stiffness"
+    return np.broadcast_to(KERNEL_BOUND[kind] * EPS * scale, val.shape)
 
 
-@pytest.mark.parametrize("warm, maxiter", [(False, cat.DEFAULT_MAXITER), (True, 50), (False, 3)])
-def test_compiled_solve_matches_numpy_reference(warm, maxiter):
+def _assert_agree(out, ref, ea, length):
+    """Same keys, dtypes and shapes; integer, boolean and string outputs equal; NaN
+    patterns equal; floats within :func:`_kernel_bound`."""
+    assert list(out) == list(ref)
+    for key, val in ref.items():
+        got = out[key]
+        assert got.dtype == val.dtype and got.shape == val.shape, key
+        if val.dtype.kind in "biU":
+            np.testing.assert_array_equal(got, val, err_msg=key)
+            continue
+        np.testing.assert_array_equal(np.isnan(got), np.isnan(val), err_msg=key)
+        fin = np.isfinite(val)
+        excess = np.abs(got - val)[fin] / np.maximum(_kernel_bound(key, ref, ea, length)[fin], 1e-300)
+        assert excess.max(initial=0.0) <= 1.0, f"{key}: {excess.max():.3g} x the bound"
+
+
+def _solve_inputs(warm):
     x, z, length, ea, w = _mixed_lines(np.random.default_rng(11))
     h0 = v0 = None
     if warm:
@@ -447,23 +485,29 @@ def test_compiled_solve_matches_numpy_reference(warm, maxiter):
         rng = np.random.default_rng(12)
         h0 = ref0["h"] * rng.uniform(0.5, 1.5, x.size)
         v0 = np.where(rng.random(x.size) < 0.2, np.nan, ref0["v"] * rng.uniform(0.8, 1.2, x.size))
+    return x, z, length, ea, w, h0, v0
+
+
+@pytest.mark.parametrize("warm, maxiter", [(False, cat.DEFAULT_MAXITER), (True, 50), (False, 3)])
+def test_compiled_solve_matches_numpy_reference(warm, maxiter):
+    x, z, length, ea, w, h0, v0 = _solve_inputs(warm)
     sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w, h0=h0, v0=v0, maxiter=maxiter)
     ref = numpy_ref.solve(x, z, length, ea, w, h0, v0, maxiter=maxiter)
     regimes = set(ref["regime"])
     assert regimes == set(cat.REGIMES) and (maxiter > 3 or not ref["ok"].all())
-    _assert_same_outputs(sol, ref)
+    _assert_agree(sol, ref, ea, length)
 
 
-def _assert_same_outputs(out, ref):
-    """Same keys, dtypes and shapes; integer, boolean and string outputs equal, floats to
-    ``KERNEL_RTOL``."""
-    assert list(out) == list(ref)
-    for key, val in ref.items():
-        assert out[key].dtype == val.dtype and out[key].shape == val.shape, key
-        if val.dtype.kind in "biU":
-            np.testing.assert_array_equal(out[key], val, err_msg=key)
-        else:
-            assert _max_relative_difference(out[key], val) <= KERNEL_RTOL, key
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("warm", [False, True])
+def test_kernel_bounds_cover_a_libm_one_ulp_off(warm, seed):
+    """The bounds hold against a numpy formulation whose every transcendental and ``**``
+    is one ulp off in a random half of its results: what another CPU's libm may give."""
+    x, z, length, ea, w, h0, v0 = _solve_inputs(warm)
+    sol = cat.solve(span=x, height=z, length=length, ea=ea, w=w, h0=h0, v0=v0)
+    with np.errstate(all="ignore"):
+        ref = ulp_twin(numpy_ref, seed).solve(x, z, length, ea, w, h0, v0)
+    _assert_agree(sol, ref, ea, length)
 
 
 def test_compiled_fairlead_force_matches_numpy_reference():
@@ -474,8 +518,9 @@ def test_compiled_fairlead_force_matches_numpy_reference():
     args = dict(anchor=anchor.reshape(40, 50, 3), fairlead=fairlead.reshape(40, 50, 3),
                 length=length.reshape(40, 50), ea=ea.reshape(40, 50), w=w.reshape(40, 50))
     out = cat.fairlead_force_and_stiffness(**args)
-    ref = numpy_ref.fairlead_force_and_stiffness(**args)
-    _assert_same_outputs(out, ref)
+    for ref in (numpy_ref.fairlead_force_and_stiffness(**args),
+                ulp_twin(numpy_ref, 2).fairlead_force_and_stiffness(**args)):
+        _assert_agree(out, ref, args["ea"], args["length"])
     one = cat.fairlead_force_and_stiffness(anchor=[0.0, 0.0, 0.0], fairlead=[30.0, 40.0, 150.0],
                                            length=200.0, **WIRE)
     assert one["force"].shape == (3,) and one["stiffness"].shape == (3, 3)

@@ -53,7 +53,7 @@ def test_end_to_end_run_reports_the_pareto_set():
     assert ref.code == 0, ref.stderr
     progress = [line for line in ref.stderr.splitlines() if " generation " in line]
     assert len(progress) == 3
-    for field in ("generation 3/3", "evaluations 24", "feasible", "front", "elapsed", "ETA"):
+    for field in ("generation 3/3", "evaluations 24", "acceptable", "front", "elapsed", "ETA"):
         assert field in progress[-1]
     assert "Traceback" not in ref.stderr
     run = read_run(ref.run_dir / "record.h5")
@@ -156,15 +156,59 @@ def test_problem_scripts_define_valid_studies():
         assert study.line_angle_deg == (90.0 if study.mooring == "tlp" else 45.0)
 
 
+#: the blocks of components/group.py in the N2 order (the thesis's data flow)
+N2_BLOCKS = ["design", "turbine", "mooring0", "platform", "hydrostatics", "hydrodynamics",
+             "statics", "mooring", "dynamics", "merit"]
+#: connections the physics cannot do without (a sample of FOWTGroup._wire)
+N2_SOME_CONNECTIONS = {
+    ("design.radius", "hydrodynamics.radius"), ("design.hs", "dynamics.hs"),
+    ("turbine.thrust", "statics.thrust"), ("turbine.mass", "platform.turbine_mass"),
+    ("mooring0.f3", "platform.f3"), ("mooring0.f3", "statics.f3"),
+    ("mooring0.line_length", "mooring.line_length"),
+    ("platform.mass_matrix", "dynamics.platform_mass_matrix"),
+    ("hydrostatics.c_hydro", "statics.c_hydro"), ("hydrostatics.c_hydro", "dynamics.c_hydro"),
+    ("hydrodynamics.added_mass", "dynamics.added_mass"), ("statics.pitch", "mooring.pitch"),
+    ("mooring.stiffness", "dynamics.stiffness"),
+    ("mooring.tension_sensitivity", "dynamics.tension_sensitivity"),
+    ("dynamics.nacelle_rms_acc", "merit.nacelle_rms_acc_in"),
+}
+
+
+def _n2_page_model(path):
+    """The model data an N2 page embeds: ``var compressedModel = "..."``, zlib-compressed JSON
+    in base64 (openmdao/visualization/htmlpp.py, the ``compress`` flag of ``hpp_pyvar``)."""
+    import base64
+    import json
+    import re
+    import zlib
+
+    found = re.search(r'var compressedModel = "([A-Za-z0-9+/=]+)"', Path(path).read_text())
+    assert found, f"{path}: no embedded model data"
+    return json.loads(zlib.decompress(base64.b64decode(found.group(1))))
+
+
+def _check_n2_model(model):
+    """Blocks in order, the sample connections, every input fed, the data flow forward."""
+    tree = model["tree"]
+    assert [c["name"] for c in tree["children"] if c["type"] == "subsystem"] == N2_BLOCKS
+    connections = {(c["src"], c["tgt"]) for c in model["connections_list"]}
+    assert N2_SOME_CONNECTIONS <= connections, N2_SOME_CONNECTIONS - connections
+    inputs = {f"{block['name']}.{var['name']}" for block in tree["children"]
+              for var in block.get("children", []) if var["type"] == "input"}
+    assert inputs == {tgt for _, tgt in connections}  # no input left at its default
+    order = {name: i for i, name in enumerate(N2_BLOCKS)}
+    backward = [(src, tgt) for src, tgt in connections
+                if order[src.split(".")[0]] >= order[tgt.split(".")[0]]]
+    assert not backward, backward  # the N2 is upper-triangular: no feedback
+    return connections
+
+
 def test_n2_shows_every_block_as_a_subsystem(tmp_path):
     from openmdao.visualization.n2_viewer.n2_viewer import _get_viewer_data
 
     prob = cli.load_study(REPO / "problems" / "slack_10m.py").setup()
     prob.final_setup()
-    tree = _get_viewer_data(prob)["tree"]
-    names = [child["name"] for child in tree["children"] if child["type"] == "subsystem"]
-    assert names == ["design", "turbine", "mooring0", "platform", "hydrostatics",
-                     "hydrodynamics", "statics", "mooring", "dynamics", "merit"]
+    _check_n2_model(_get_viewer_data(prob))
 
 
 def test_n2_from_the_script_and_from_openmdao(tmp_path):
@@ -172,12 +216,12 @@ def test_n2_from_the_script_and_from_openmdao(tmp_path):
     proc = subprocess.run([sys.executable, str(script), "--n2", "--run-dir", "n2run"],
                           cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
     assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "n2run" / "n2.html").stat().st_size > 10_000
+    ours = _check_n2_model(_n2_page_model(tmp_path / "n2run" / "n2.html"))
     exe = Path(sys.executable).with_name("openmdao")
     proc = subprocess.run([str(exe), "n2", "--no_browser", "-o", "om_n2.html", str(script)],
                           cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
     assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "om_n2.html").stat().st_size > 10_000
+    assert _check_n2_model(_n2_page_model(tmp_path / "om_n2.html")) == ours
     assert not (tmp_path / "runs").exists()  # stopped at final_setup: no record made
 
 

@@ -74,12 +74,18 @@ def _assert_prefix_of(record: Path, ref) -> int:
     return g
 
 
+def _continue(run_dir: Path) -> list:
+    """``--resume`` if the folder holds a record; none (a fresh start) if the kill came
+    before the first generation was recorded (``--resume`` there is a usage error)."""
+    return ["--resume"] if (run_dir / "record.h5").exists() else []
+
+
 def _resume_to_the_end(script: Path, run_dir: Path, ref):
     """Resume (in this process, as ``run_problem --resume``) and compare with the reference."""
     record = run_dir / "record.h5"
     before = read_run(record).cases if record.exists() else None
     with contextlib.redirect_stdout(io.StringIO()):
-        assert cli.main([str(script), "--run-dir", str(run_dir), "--resume"]) == 0
+        assert cli.main([str(script), "--run-dir", str(run_dir), *_continue(run_dir)]) == 0
     resumed = read_run(record)
     assert resumed.metadata["status"] == "complete"
     _assert_same_run(resumed, ref)
@@ -95,7 +101,7 @@ def _last_generation(record: Path) -> int:
 
 
 class _KilledRun:
-    """``run_problem --resume`` on a folder, SIGKILLed ``delay`` s after its loop started,
+    """``run_problem [--resume]`` on a folder, SIGKILLed ``delay`` s after its loop started,
     or (``in_write``) while it is writing HDF5 with a record already in place."""
 
     def __init__(self, script, run_dir, *, delay, in_write=False, pause=0.5):
@@ -107,7 +113,7 @@ class _KilledRun:
         self.tmp = run_dir / "record.h5.tmp"
         self.delay, self.in_write = delay, in_write
         self.proc = subprocess.Popen(
-            [str(RUN_PROBLEM), str(script), "--run-dir", str(run_dir), "--resume"],
+            [str(RUN_PROBLEM), str(script), "--run-dir", str(run_dir), *_continue(run_dir)],
             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
         self._thread = threading.Thread(target=self._watch, daemon=True)
         self._thread.start()

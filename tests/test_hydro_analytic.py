@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy import special
+from ulp_twin import ulp_twin
 
 from fowt_mdo.constants import RHO_WATER, G, default_omega
 from fowt_mdo.hydrodynamics import (
@@ -27,6 +28,7 @@ from fowt_mdo.hydrodynamics import (
     cylinder_coefficients,
     edge,
     eigen,
+    inner_batch,
 )
 from fowt_mdo.hydrodynamics.eigen import evanescent_wavenumbers, propagating_wavenumber
 
@@ -324,7 +326,7 @@ def test_batch_kernels_match_the_reference_functions():
                         np.geomspace(60.0, 3e3, 2000)])
     ref = edge.cosine_transform(x, counts).T
     got = np.empty_like(ref)
-    bessel_batch.cosine_transform(x, counts, bessel_batch.sincos(x), 1.0 / x,
+    bessel_batch.cosine_transform(x, counts, (np.sin(x), np.cos(x)), 1.0 / x,
                                   bessel_batch.hankel_amplitudes(x), np.ones_like(x), got)
     # power series near x = 12 cancel to ~1e-12 of their terms; elsewhere rounding
     for band, tol in (((0.0, 12.0), 3e-12), ((12.0, 1e9), 1e-13)):
@@ -338,9 +340,6 @@ def test_batch_kernels_match_the_reference_functions():
                        rtol=1e-14, atol=0)
     assert np.allclose(bessel_batch.i1_over_i0(xx), eigen.i1_over_i0(xx.ravel()).reshape(xx.shape),
                        rtol=1e-14, atol=0)
-    sin_x, cos_x = bessel_batch.sincos(xx)
-    assert np.allclose(sin_x, np.sin(xx), rtol=0, atol=3e-16)
-    assert np.allclose(cos_x, np.cos(xx), rtol=0, atol=3e-16)
     xh = x[x < 200]
     _, _, dlog = bessel_batch.outgoing_wave_functions(xh)
     for m in (0, 1):
@@ -423,10 +422,12 @@ def test_compiled_section_grams_equal_the_numpy_path():
                 assert np.all(np.abs(g - r) <= 1e-14 * scale)
 
 
-def test_compiled_galerkin_solves_equal_lapack_and_fall_back():
-    """linalg_batch.solve_galerkin (compiled LU, R assembled inside) against numpy's LAPACK
-    solves with the Sherman-Morrison update, on random negative definite systems of the
-    solver's shape (broadcast right-hand sides, strided u); a NaN system goes to LAPACK."""
+def test_galerkin_solves_equal_direct_complex_solves():
+    """linalg_batch.solve_galerkin (real solves and the Sherman-Morrison update) against
+    numpy's complex LAPACK solve of the whole matrix ``R + i gamma u u^T``, on random
+    negative definite systems of the solver's shape (broadcast right-hand sides); a NaN
+    system gives NaN. Tolerance: 1e-12 of the largest solution entry (the systems are
+    conditioned to ~1e2, so the two orders of operations differ by ~1e-14)."""
     from fowt_mdo.hydrodynamics import linalg_batch
 
     rng = np.random.default_rng(1)
@@ -435,46 +436,77 @@ def test_compiled_galerkin_solves_equal_lapack_and_fall_back():
     outer = -(m @ np.swapaxes(m, -1, -2)) - k * np.eye(k)
     e = rng.standard_normal((nc, k + 1, k + 1))
     inner = 0.1 * e @ np.swapaxes(e, -1, -2)
-    b0 = rng.standard_normal((nc, nw, n + 2))
-    u = b0[..., :n]
+    u = rng.standard_normal((nc, nw, n + 2))[..., :n]
     coef, gamma = -rng.random((nc, nw)), -rng.random((nc, nw))
     cols = rng.standard_normal((nc, 1, n, 2))
     outer[1, 2, 0, 0] = np.nan
     with np.errstate(invalid="ignore"):
         x, x_u = linalg_batch.solve_galerkin(outer, inner, coef, gamma, u, cols)
-    real = (outer[..., :n, :n] + coef[..., None, None] * u[..., :, None] * u[..., None, :]) \
-        - inner[:, None, :n, :n]
-    with np.errstate(invalid="ignore"):
-        ref_x, ref_u = linalg_batch.solve_rank_one_update(real, gamma, u, cols)
+    uu = u[..., :, None] * u[..., None, :]
+    full = (outer[..., :n, :n] + coef[..., None, None] * uu) - inner[:, None, :n, :n] \
+        + 1j * gamma[..., None, None] * uu
     bad = np.zeros((nc, nw), bool)
     bad[1, 2] = True
     assert np.all(np.isnan(x[bad])) and np.all(np.isnan(x_u[bad]))
-    assert np.allclose(x[~bad], ref_x[~bad], rtol=0, atol=1e-13 * np.abs(ref_x[~bad]).max())
-    assert np.allclose(x_u[~bad], ref_u[~bad], rtol=0, atol=1e-13 * np.abs(ref_u[~bad]).max())
+    rhs = np.concatenate([np.broadcast_to(cols, (nc, nw, n, 2)), u[..., None]], axis=-1)
+    ref = np.linalg.solve(full[~bad], rhs[~bad].astype(complex))
+    assert np.allclose(x[~bad], ref[..., :2], rtol=0, atol=1e-12 * np.abs(ref[..., :2]).max())
+    assert np.allclose(x_u[~bad], ref[..., 2], rtol=0, atol=1e-12 * np.abs(ref[..., 2]).max())
 
 
-def test_compiled_series_ratios_and_inner_vectors_equal_numpy_bit_for_bit():
+# Compiled kernels against their numpy formulations, in machine epsilons ``EPS`` of a
+# stated scale. numpy may run its own SIMD exp/pow (AVX-512 CPUs) where the kernels call
+# the C library, so equality is not promised. Measured against numpy formulations one ulp
+# off (``tests/ulp_twin.py``, four seeds): power series <= 14 EPS of the point's largest
+# transform (single entries cancel to 1e4 EPS of themselves near x = 12), cosh transforms
+# <= 626 EPS per entry, I_1/I_0 <= 8 EPS, inner Gram matrices <= 19 EPS of their largest
+# entry (their bottom-row sums cancel to ~1e-7 of their terms: 1e7-1e8 EPS of
+# themselves), e_0 <= 2 EPS of its largest entry. The bounds leave a factor of >= 8.
+SERIES_BOUND, COSH_BOUND, RATIO_BOUND, GRAM_BOUND, E0_BOUND = 128, 8192, 64, 256, 32
+
+
+def _within(got, ref, bound, axis=None):
+    """``|got - ref| <= bound EPS scale``, scale = ``|ref|`` or its maximum over ``axis``."""
+    scale = np.abs(ref) if axis is None else np.abs(ref).max(axis=axis, keepdims=True)
+    return bool(np.all(np.abs(got - ref) <= bound * np.finfo(float).eps * scale))
+
+
+def _numpy_references(seed):
+    """(bessel_batch, inner_batch) as they are, and (with ``seed``) their numpy code with
+    every transcendental and ``**`` one ulp off (:func:`ulp_twin.ulp_twin`)."""
+    if seed is None:
+        return bessel_batch, inner_batch
+    edge_twin = ulp_twin(edge, seed)
+    bessel_twin = ulp_twin(bessel_batch, seed + 1, edge=edge_twin)
+    return bessel_twin, ulp_twin(inner_batch, seed + 2, edge=edge_twin, bessel_batch=bessel_twin)
+
+
+@pytest.mark.parametrize("seed", [None, 0, 1])
+def test_compiled_series_ratios_and_inner_vectors_match_numpy(seed):
     """series_kernels (power series of J and I, asymptotic I e^-x), kernels.bessel_ratio and
-    kernels.inner_vectors reproduce the numpy operations exactly (tolerance 0: the inner
-    series' sums cancel to 1e-7 of their terms, so any rounding change would be amplified)."""
+    kernels.inner_vectors against the numpy operations they repeat (``seed``: numpy one ulp
+    off, as another CPU's libm may be)."""
+    bessel_ref, inner_ref = _numpy_references(seed)
     rng = np.random.default_rng(3)
-    for counts in (analytic.N_EDGE, (3, 3), (1, 1), (2, 1)):
-        x = np.concatenate([rng.uniform(0.0, 12.0, 3000), np.geomspace(1e-6, 12.0, 500)])
-        scale = rng.uniform(0.1, 10.0, x.size)
-        assert np.array_equal(bessel_batch.series_transform(x, counts, scale),
-                              bessel_batch._series_transform_numpy(x, counts, scale))
-        x = np.concatenate([rng.uniform(0.0, 60.0, 3000), np.geomspace(1e-6, 500.0, 500)])
-        x_ref = x * rng.uniform(1.0, 3.0, x.size)
-        assert np.array_equal(bessel_batch.cosh_transform(x, x_ref, counts),
-                              bessel_batch.cosh_transform(x, x_ref, counts, compiled=False))
-    xx = np.geomspace(1e-5, 3e3, 20000).reshape(100, 200)
-    assert np.array_equal(bessel_batch.i1_over_i0_compiled(xx), bessel_batch.i1_over_i0(xx))
-    nu = np.linspace(0.05, 4.0, 80) ** 2 / G
-    for h in (200.0, 60.0):
-        opts = analytic.series_options(nu.max(), h)
-        tab = analytic_batch._depth_tables(nu, h, opts)
-        a = np.array([22.0, 4.5, 4.0, 10.0])
-        s = h - np.array([4.0, 50.0, 2.0, 20.0])
-        for got, ref in zip(analytic_batch._inner_grams(tab, a, s),
-                            analytic_batch._inner_grams_numpy(tab, a, s)):
-            assert all(np.array_equal(g, r) for g, r in zip(got, ref))
+    with np.errstate(all="ignore"):
+        for counts in (analytic.N_EDGE, (3, 3), (1, 1), (2, 1)):
+            x = np.concatenate([rng.uniform(0.0, 12.0, 3000), np.geomspace(1e-6, 12.0, 500)])
+            scale = rng.uniform(0.1, 10.0, x.size)
+            assert _within(bessel_batch.series_transform(x, counts, scale),
+                           bessel_ref._series_transform_numpy(x, counts, scale), SERIES_BOUND, 0)
+            x = np.concatenate([rng.uniform(0.0, 60.0, 3000), np.geomspace(1e-6, 500.0, 500)])
+            x_ref = x * rng.uniform(1.0, 3.0, x.size)
+            assert _within(bessel_batch.cosh_transform(x, x_ref, counts),
+                           bessel_ref.cosh_transform(x, x_ref, counts, compiled=False), COSH_BOUND)
+        xx = np.geomspace(1e-5, 3e3, 20000).reshape(100, 200)
+        assert _within(bessel_batch.i1_over_i0_compiled(xx), bessel_ref.i1_over_i0(xx), RATIO_BOUND)
+        nu = np.linspace(0.05, 4.0, 80) ** 2 / G
+        for h in (200.0, 60.0):
+            opts = analytic.series_options(nu.max(), h)
+            tab = analytic_batch._depth_tables(nu, h, opts)
+            a = np.array([22.0, 4.5, 4.0, 10.0])
+            s = h - np.array([4.0, 50.0, 2.0, 20.0])
+            for (gram, e0), (gram_ref, e0_ref) in zip(analytic_batch._inner_grams(tab, a, s),
+                                                      inner_ref._inner_grams_numpy(tab, a, s)):
+                assert _within(gram, gram_ref, GRAM_BOUND, (-1, -2))
+                assert _within(e0, e0_ref, E0_BOUND, -1)

@@ -152,7 +152,7 @@ def test_cli_reports_bad_rows_and_still_writes_the_good(tmp_path):
     lines = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
     assert len(lines) == 5
     for ln, field in zip(lines, ["radius_m", "draft_m", "mooring", "line_tension_t", "hs_m"]):
-        assert field in ln and "row" in ln
+        assert field in ln and " line " in ln
     assert "Traceback" not in proc.stderr
     res = pd.read_csv(out)
     assert list(res.case) == ["ok", "r", "d", "m", "t", "h"]

@@ -1,6 +1,6 @@
 """``mpirun -n 2 run_problem``: populations spread over two ranks, one writer, the same result.
 
-Needs OpenMPI's ``mpirun`` and mpi4py (``.ci/run`` installs both). Under root OpenMPI
+Needs OpenMPI's ``mpirun`` and mpi4py (the test extra installs both). Under root OpenMPI
 wants ``OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM)``; ``--oversubscribe`` lets two ranks run on one
 core and ``--bind-to none`` lets the kernel place them on a shared machine.
 """
@@ -21,12 +21,13 @@ from toy_problem import run_toy
 from fowt_mdo import driver_mpi
 from fowt_mdo.recorders import RunLock, read_run
 
-MPIRUN = shutil.which("mpirun")
+#: Open MPI's wheel (test extra) puts mpirun beside the interpreter; else a system one
+_BESIDE = Path(sys.executable).with_name("mpirun")
+MPIRUN = str(_BESIDE) if _BESIDE.exists() else shutil.which("mpirun")
 RUN_PROBLEM = Path(sys.executable).with_name("run_problem")
 needs_mpi = pytest.mark.skipif(
     MPIRUN is None or importlib.util.find_spec("mpi4py") is None,
-    reason="needs OpenMPI's mpirun (apt-get install openmpi-bin libopenmpi-dev; .ci/run "
-           "does) and mpi4py (in the test extra)")
+    reason="needs OpenMPI's mpirun and mpi4py (both in the test extra)")
 ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
        "OMPI_MCA_btl_vader_single_copy_mechanism": "none"}
 

@@ -1,12 +1,14 @@
-"""Platform sizing and hydrostatics against the thesis's closed-form numbers (within 1 %)."""
+"""Platform sizing and hydrostatics against the thesis's closed-form numbers (within 1 %; the
+ballast, a residual of the buoyancy balance, within 2 % of the buoyancy)."""
 
 import numpy as np
 import pytest
 
-from fowt_mdo import hydrostatics, platform, turbine
-from fowt_mdo.constants import RHO_CONCRETE, TONNE, G
+from fowt_mdo import hydrostatics, mooring, platform, turbine
+from fowt_mdo.constants import RHO_CONCRETE, RHO_WATER, TONNE, G
 
 R, D = 10.0, 29.125  # the worked example (draft printed 29, on the volume grid 29.125)
+MOORING = {"TLP": "tlp", "slack catenary": "slack", "taut catenary": "taut"}
 
 
 def test_steel_mass_matches_thesis(thesis_example):
@@ -38,11 +40,31 @@ def test_ballast_of_thesis_tlps_given_same_mooring_force(thesis_designs):
         assert h_c == pytest.approx(row.concrete_height_m, rel=0.01), row.id
 
 
-def test_ballast_height_from_printed_ballast_mass(thesis_designs):
-    """h_c = m_c / (rho_c pi r^2) reproduces every tabulated ballast height."""
+def test_ballast_of_every_named_design_from_our_mooring_force(thesis_designs):
+    """Our zero-offset mooring force F3 and our ballast balance against the thesis's ballast.
+
+    The ballast is the residual of the buoyancy balance ``rho V - m_steel - F3/g - m_wt``, so
+    its error is bounded as a share of the buoyancy ``rho V`` it balances: 2 %, since the
+    thesis does not print its line properties and our catenaries' F3 (MoorPy's property
+    scaling) differs from its LINES values by a few per cent. The worked example is left
+    out: its own balance does not close (misprint 1 in fowt_mdo/data/README.md). The
+    height per tonne of ballast, ``1 / (rho_c pi r^2)``, must match every printed pair to
+    the printing's 3-4 digits (1 %), the example included.
+    """
+    m_wt = turbine.properties()["mass"]
     for row in thesis_designs.itertuples():
-        h = row.concrete_mass_t * TONNE / (RHO_CONCRETE * np.pi * row.platform_radius_m**2)
-        assert h == pytest.approx(row.concrete_height_m, rel=0.01, abs=0.01), row.id
+        r, d = row.platform_radius_m, row.draft_m
+        zero = mooring.zero_offset(MOORING[row.mooring_type], radius=r, draft=d,
+                                   depth=row.water_depth_m,
+                                   pretension=row.line_tension_t * TONNE * G,
+                                   angle_deg=row.mooring_angle_deg)
+        assert zero["ok"].all(), (row.id, zero["reason"])
+        m_c, h_c = platform.ballast(radius=r, draft=d, f3=zero["f3"], turbine_mass=m_wt)
+        buoyancy = RHO_WATER * platform.displaced_volume(radius=r, draft=d)
+        printed = row.concrete_mass_t * TONNE
+        if row.id != "example_d200":
+            assert abs(m_c[0] - printed) <= 0.02 * buoyancy, row.id
+        assert h_c[0] / m_c[0] == pytest.approx(row.concrete_height_m / printed, rel=0.01), row.id
 
 
 def test_mass_properties_of_worked_example(thesis_example):

@@ -57,7 +57,10 @@ def test_evaluate_never_raises_and_never_hides_a_nan(rows):
 
 
 def test_the_property_test_reached_the_model():
-    """Guard against a strategy that only ever produces invalid rows."""
-    if not evaluated:
-        return  # run alone
+    """Guard against a strategy that only ever produces invalid rows: of the rows the property
+    test evaluated (30 lists of 1-4 rows), at least 10 passed the input validation and went
+    through the model."""
+    if not evaluated:  # run alone, or before the property test: run it here
+        test_evaluate_never_raises_and_never_hides_a_nan()
+    assert evaluated, "the property test evaluated nothing"
     assert sum(evaluated) >= 10

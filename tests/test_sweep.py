@@ -1,6 +1,7 @@
 """Full-factorial sweeps: Pareto sets, records, counts, the CLI and the thesis study."""
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -59,7 +60,13 @@ def test_hypervolume_of_a_box_and_of_a_dominated_point():
 
 
 def test_restricted_grid():
+    from fowt_mdo.study_report import thesis_counts
+    from fowt_mdo.sweep import LEVELS
+
     assert len(thesis_hulls()) == 777
+    for row in thesis_counts().itertuples():  # the whole grid is the thesis's design count
+        assert row.designs == 777 * LEVELS[row.mooring]
+        assert len(thesis_grid(row.mooring, water_depth=row.water_depth_m, hs=row.hs_m)) == row.designs
     grid = thesis_grid("tlp", water_depth=200.0, hs=6.0, **SMALL)
     assert len(grid) == 2 * 3 * 7
     assert set(grid.radius_m) == {8.0, 12.0}
@@ -162,7 +169,22 @@ def test_cli_sweep_end_to_end(tmp_path, capsys):
 
 
 # ---------------------------------------------------------------------- the thesis study
+def _md_table(report, heading):
+    """The first markdown table after ``heading``: {first cell: {column: cell text}}."""
+    lines = report.split(heading, 1)[1].splitlines()
+    first = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    block = []
+    for line in lines[first:]:
+        if not line.startswith("|"):
+            break
+        block.append([cell.strip() for cell in line.strip("|").split("|")])
+    header, rows = block[0], block[2:]  # block[1] is the |---| rule
+    return {row[0]: dict(zip(header, row)) for row in rows}
+
+
 def test_thesis_study_tiny(tmp_path):
+    from fowt_mdo.report import report_table
+    from fowt_mdo.sweep import LEVELS
     from fowt_mdo.thesis_study import ThesisStudy, run_study
 
     plan = ThesisStudy(pop_size=4, generations=2, workers=1, radii=(10.0,), n_volumes=2,
@@ -171,16 +193,53 @@ def test_thesis_study_tiny(tmp_path):
     counts = pd.read_csv(tmp_path / "counts.csv")
     assert list(counts.case) == ["slack_6m", "slack_6m_60m"]
     assert list(counts.thesis_acceptable) == [108, 1]
-    for row in counts.itertuples():
-        summary = json.loads((tmp_path / row.case / "sweep" / "summary.json").read_text())
-        assert row.acceptable_system == summary["by_convention"]["system"]["acceptable"]
-        assert row.pareto_thesis == summary["by_convention"]["thesis"]["pareto"]
     report = (tmp_path / "report.md").read_text()
     for heading in ("Design counts", "NSGA-II against the sweep", "60 m catenaries",
                     "Named thesis designs", "Why our numbers differ"):
         assert heading in report
-    assert len(pd.read_csv(tmp_path / "hypervolume.csv")) == 2
-    assert info["seconds"] > 0
+    shown_counts = _md_table(report, "## Design counts")
+    shown_hv = _md_table(report, "## NSGA-II against the sweep")
+    hv = pd.read_csv(tmp_path / "hypervolume.csv", index_col="case")
+    for row in counts.to_dict("records"):
+        case, kind = row["case"], row["class"]
+        summary = json.loads((tmp_path / case / "sweep" / "summary.json").read_text())
+        sweep = read_run(tmp_path / case / "sweep" / "record.h5")
+        grid = thesis_grid(kind, water_depth=row["depth_m"], hs=row["hs_m"], radii=plan.radii,
+                           n_volumes=plan.n_volumes)
+        # the thesis's own count is its whole grid: 777 hulls x the class's pretension levels
+        assert row["thesis_designs"] == 777 * LEVELS[kind]
+        # 1 radius x 2 volumes x 1 slack level
+        assert row["designs"] == len(grid) == len(sweep.cases) == summary["designs"] == 2
+        for convention in ("system", "thesis"):
+            acceptable = summary["by_convention"][convention]["acceptable"]
+            pareto = summary["by_convention"][convention]["pareto"]
+            assert (row[f"acceptable_{convention}"], row[f"pareto_{convention}"]) == (
+                acceptable, pareto)
+            assert pareto <= acceptable <= row["designs"]
+        # the record's Pareto rows are the non-dominated ones among its acceptable rows
+        ok = sweep.cases.acceptable.to_numpy(bool)
+        f = sweep.cases[["nacelle_rms_acc", "displacement", "max_tension"]].to_numpy()
+        assert ok.sum() == row["acceptable_system"]
+        assert set(sweep.pareto.index) == set(np.flatnonzero(brute_force_front(f, ok)))
+        # the report shows the counts of counts.csv and the hypervolumes of hypervolume.csv
+        for column in ("thesis_designs", "designs", "thesis_acceptable", "acceptable_system",
+                       "pareto_system", "acceptable_thesis", "pareto_thesis"):
+            assert float(shown_counts[case][column]) == row[column], (case, column)
+        assert re.search(rf"{case}: {row['acceptable_thesis']} acceptable under the thesis "
+                         rf"convention \({row['acceptable_system']} system; thesis "
+                         rf"{row['thesis_acceptable']}\)", report), case
+        nsga = read_run(tmp_path / case / "nsga2" / "record.h5")
+        assert hv.loc[case, "sweep_designs"] == row["designs"]
+        assert hv.loc[case, "sweep_front"] == row["pareto_system"]
+        assert hv.loc[case, "hv_sweep"] == pytest.approx(hypervolume(report_table(sweep.pareto)),
+                                                         rel=1e-12)
+        assert hv.loc[case, "nsga2_evaluations"] == len(nsga.cases) == 4 * 2  # pop x generations
+        assert hv.loc[case, "nsga2_front"] == len(nsga.pareto)
+        # printed to 4 significant digits: within half a unit of the 4th
+        assert float(shown_hv[case]["hv_sweep"]) == pytest.approx(hv.loc[case, "hv_sweep"],
+                                                                  rel=5e-4)
+    assert len(hv) == 2
+    assert f"Wall time of this session: {info['seconds']:.0f} s" in report
     with pytest.raises(FileExistsError):
         run_study(plan, tmp_path)
     again = run_study(plan, tmp_path, resume=True)  # everything there: only the report

@@ -20,15 +20,15 @@ leading hull axis:
 - the Galerkin systems of all (hull, frequency) pairs of a chunk are solved together:
   their matrix is ``R + i gamma u u^T``, ``R`` real (outer minus inner Gram), the rank-one
   imaginary part from the propagating mode, so real solves and the Sherman-Morrison
-  formula replace complex ones, in one compiled loop that also assembles ``R``
-  (:func:`.linalg_batch.solve_galerkin`); the heave system's constant inner mode is
+  formula replace complex ones (:func:`.linalg_batch.solve_galerkin`, LAPACK); the heave
+  system's constant inner mode is
   eliminated as a bordered block.
 
 Measured (300 hulls, 80 frequencies, 200 m, 2-core AMD EPYC): 2.6 ms CPU per hull before the
 compiled solves and Gram passes (:mod:`.kernels`: 0.36 s of the 0.64 s, the solves 0.065 s),
 ~2.3 ms after; one hull 6.6 -> 5.9 ms (the machine shared, +-5 %). One hull was then
 dominated by numpy calls outside the kernel (~1.5 us each, whatever their size); compiled
-since, bit for bit the same values: the power series of the edge transforms and of the
+since, the same operations in the same order: the power series of the edge transforms and of the
 propagating mode's ``I_mu`` (:mod:`.series_kernels`), the lane tables of the section kernel
 (:func:`.kernels.section_grams_hulls`) and the inner series' vectors and ``I_1/I_0``
 (:func:`.kernels.inner_vectors`): one hull 5.85 -> 3.65 ms (median of 400, runs interleaved
@@ -183,7 +183,7 @@ def _block_points(sec, rs, a, s, h, counts, work, series):
     sb, ab = s[:, None, None], a[:, None, None]
     x = sb * k
     v, weighted = (w[:, :x.shape[0], :x.shape[1]] for w in work)
-    trig = bessel_batch.sincos(x)
+    trig = np.sin(x), np.cos(x)
     amps = [amp.reshape(shape[1:])[rs] * s[:, None, None] ** (0.5 - lam)   # c s (k s)^-(lam+1/2)
             for amp, lam in zip(sec.amplitude, edge.FAMILIES)]
     bessel_batch.cosine_transform(x, counts, trig, inv_k / sb, amps, c * sb, v[:n_p], series)

@@ -11,7 +11,7 @@ Hankel expansions, the asymptotic ratio series), evaluated with fewer elementwis
   ``f_{mu-1} = (2 mu / x) f_mu - f_{mu+1}``, stable for ``J`` (``+ f_{mu+1}`` for ``I``);
 - Hankel's expansion (``x >= 12``) as Horner polynomials in ``1/x^2``, the phase of order
   ``lam + 1`` from that of ``lam``, ``cos(x - phi)`` by angle addition from ``sin x, cos x``
-  (:func:`sincos`, which the caller shares with the side-wall integrals), and its amplitude
+  (which the caller shares with the side-wall integrals), and its amplitude
   ``sqrt(2 / (pi x)) x^-lam`` passed in by the caller (who has it without a power);
 - ``K_1/K_0`` and ``I_1/I_0`` below ``x = 15`` from piecewise polynomials fitted once to
   ``scipy.special`` (an eighth of an octave of ``x`` per piece, degree 9; within 3e-15),
@@ -42,14 +42,6 @@ _X_I_SERIES = 30.0
 _N_I_SERIES = 60
 #: terms of the asymptotic series of I_mu e^-x (mu < 2) above _X_I_SERIES: < 1e-17 at x = 30
 _N_I_ASYMPTOTIC = 24
-#: fdlibm's kernels of sin and cos on [-pi/4, pi/4] (k_sin.c, k_cos.c), highest power first
-_SIN_KERNEL = (1.58969099521155010221e-10, -2.50507602534068634195e-08, 2.75573137070700676789e-06,
-               -1.98412698298579493134e-04, 8.33333333332248946124e-03, -1.66666666666666324348e-01)
-_COS_KERNEL = (-1.13596475577881948265e-11, 2.08757232129817482790e-09, -2.75573143513906633035e-07,
-               2.48015872894767294178e-05, -1.38888888888741095749e-03, 4.16666666666666019037e-02)
-#: pi/2 in two parts for the Cody-Waite reduction (fdlibm's pio2_1, pio2_1t): exact products
-#: with the quadrant number up to 2^20
-_PIO2_HI, _PIO2_LO = 1.57079632673412561417e+00, 6.07710050650619224932e-11
 #: octaves 2^(e-1) <= x < 2^e of the fitted K_1/K_0 and I_1/I_0 (below: scipy), pieces per
 #: octave and their polynomial degree (max deviation from scipy 3e-15 measured)
 _FIT_OCTAVES = (-12, 4)
@@ -90,32 +82,6 @@ def _hankel_coefficients(mu, n_terms):
     for k in range(1, n_terms):
         c[k] = c[k - 1] * (4.0 * mu * mu - (2 * k - 1) ** 2) / k
     return c
-
-
-def sincos(x):
-    """``sin x, cos x`` of non-negative ``x`` below ~1e6 (numpy's take ~12 ns each).
-
-    Cody-Waite reduction to ``r`` in [-pi/4, pi/4] and fdlibm's polynomial kernels; within
-    2 ulp of ``np.sin``, ``np.cos``.
-    """
-    n = np.rint(x * (2.0 / np.pi))
-    r = x - n * _PIO2_HI
-    r -= n * _PIO2_LO
-    z = r * r
-    s = _horner(_SIN_KERNEL, z)
-    s *= z
-    s *= r
-    s += r
-    c = _horner(_COS_KERNEL, z)
-    c *= z * z
-    c -= 0.5 * z
-    c += 1.0
-    q = n.astype(np.int64) & 3
-    odd = (q & 1).astype(bool)
-    sin_x, cos_x = np.where(odd, c, s), np.where(odd, s, c)
-    sin_x *= 1 - (q & 2)
-    cos_x *= 1 - ((q + 1) & 2)
-    return sin_x, cos_x
 
 
 # --------------------------------------------------------------------- edge transforms
@@ -161,7 +127,7 @@ def cosine_transform(x, counts, trig, inv_x, amplitudes, scale, out, series=None
     counts : tuple of int
         functions per family (:data:`.edge.FAMILIES`).
     trig : (ndarray, ndarray)
-        ``sin x`` and ``cos x`` (:func:`sincos`).
+        ``sin x`` and ``cos x``.
     inv_x : ndarray
         ``1 / x``.
     amplitudes : list of ndarray
@@ -408,8 +374,8 @@ def _compiled_ratio_constants(kind, sign):
 
 
 def i1_over_i0_compiled(x):
-    """:func:`i1_over_i0` by :func:`.kernels.bessel_ratio` (the same values bit for bit;
-    numpy below the fitted octaves)."""
+    """:func:`i1_over_i0` by :func:`.kernels.bessel_ratio` (the same operations in the
+    same order; numpy below the fitted octaves)."""
     from fowt_mdo.hydrodynamics import kernels  # kernels imports this module
     x = np.ascontiguousarray(x, dtype=float)
     if x.size and x.min() < 2.0 ** (_FIT_OCTAVES[0] - 1):

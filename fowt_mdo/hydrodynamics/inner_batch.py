@@ -2,7 +2,7 @@
 
 Split from :mod:`.analytic_batch` (which re-exports :func:`_inner_grams`): the numpy
 reference :func:`_inner_grams_numpy` and the compiled path :func:`_inner_grams`, whose
-vectors and weights come from :func:`.kernels.inner_vectors` (bit for bit the same values;
+vectors and weights come from :func:`.kernels.inner_vectors` (the same operations in the same order;
 ~45 numpy calls on (nc, 800) arrays, with ``I_1/I_0``, replaced by one call: 0.57 -> 0.25 ms
 for one hull, measured on a 2-core AMD EPYC). The Gram products stay BLAS calls in the
 reference's memory layout: their bottom-row sums cancel to ~1e-7 of their terms, so another
@@ -34,7 +34,7 @@ def _gram_with_remainder(vectors, weight, window, zeta):
 
 def _inner_grams(tab, a, s):
     """:func:`_inner_grams_numpy` with its vectors and weights from the compiled
-    :func:`.kernels.inner_vectors` (the same values bit for bit; the Gram products stay
+    :func:`.kernels.inner_vectors` (the same operations in the same order; the Gram products stay
     BLAS calls in the same layout): 0.57 -> 0.2 ms for a single hull. Radii below ~4e-5 of
     the gap (``K_1/K_0`` arguments below the fitted octaves) take the numpy path."""
     n_series, counts = tab.opts["n_series"], tab.opts["n_edge"]

@@ -13,8 +13,7 @@ contraction to FMA, no reassociation):
   (``x < 12``, a few modes per row) written over them, as in the numpy code: formed inside
   :func:`section_grams_hulls` by :func:`.series_kernels.series_transform` (the numpy
   reference path computes them with :func:`.bessel_batch.series_transform`);
-- ``sin x, cos x`` by the Cody-Waite reduction and fdlibm kernels of :func:`.bessel_batch.sincos`
-  (bit for bit);
+- ``sin x, cos x`` from the C library (numpy's ``np.sin``, ``np.cos`` in the numpy path);
 - ``K_1/K_0`` from the fitted pieces of :func:`.bessel_batch._fitted_ratio` below 15 (``frexp``
   from the bits) and the ratio of the asymptotic series above; below the fitted octaves
   (``k_n a < 2^-13``: a radius below ~1e-4 of the depth) the caller passes scipy's values;
@@ -28,13 +27,12 @@ went from 3.2 to 2.7 ms per hull (300 hulls) and, with the cached depth tables, 
 6.6 ms for one hull. LLVM vectorises few of the lane loops (gathers of the section tables
 and the alias checks between the work rows defeat it), and the Gram accumulation through
 memory cost ~64 ns a point (0.46 of 1.29 ms per hull); the terms of :data:`MC` = 4 modes
-are now added per load and store of an accumulator, still in mode order (bit for bit the
-same sums): 1.29 -> 1.17 ms per hull for the kernel (MC = 8 and flat accumulator rows
+are now added per load and store of an accumulator, still in mode order (the same
+sums): 1.29 -> 1.17 ms per hull for the kernel (MC = 8 and flat accumulator rows
 measured slower). Pre-gathered lane tables and a register-blocked product are the next
 steps. Every lane is computed alone, so the results do not depend on the chunking
 or order of the hulls. ``cache=True`` stores the compiled code in ``__pycache__``: the first
-call in a new environment compiles it (11.4 s measured for this module and
-:mod:`.linalg_batch` together; 22 s since :func:`section_grams_hulls`, :func:`inner_vectors`
+call in a new environment compiles it (22 s since :func:`section_grams_hulls`, :func:`inner_vectors`
 and :mod:`.series_kernels` were added), later processes load it (the first
 solve of a process 0.55-0.7 s, most of it loading).
 """
@@ -49,10 +47,6 @@ from numba import njit
 from fowt_mdo.hydrodynamics import bessel_batch as bb
 from fowt_mdo.hydrodynamics import edge, series_kernels
 
-_SIN = np.array(bb._SIN_KERNEL)
-_COS = np.array(bb._COS_KERNEL)
-_TWO_OVER_PI = 2.0 / np.pi
-_PIO2_HI, _PIO2_LO = bb._PIO2_HI, bb._PIO2_LO
 _OCT_LO, _OCT_HI = bb._FIT_OCTAVES
 _PIECES = bb._FIT_PIECES
 _MANTISSA = np.int64(0x000FFFFFFFFFFFFF)
@@ -74,24 +68,6 @@ def _horner(c, t):
     return total
 
 
-@njit(cache=True, inline="always")
-def _sincos(x):
-    """:func:`.bessel_batch.sincos` of one value (the quadrant kept as a float, so that the
-    loop vectorises; the same values bit for bit)."""
-    n = np.rint(x * _TWO_OVER_PI)
-    r = x - n * _PIO2_HI
-    r -= n * _PIO2_LO
-    z = r * r
-    s = _horner(_SIN, z) * z * r + r
-    c = _horner(_COS, z) * (z * z) - 0.5 * z + 1.0
-    q = n - 4.0 * np.floor(n * 0.25)
-    odd = (q == 1.0) | (q == 3.0)
-    sin_x = c if odd else s
-    cos_x = s if odd else c
-    return (sin_x * (-1.0 if q >= 2.0 else 1.0),
-            cos_x * (-1.0 if (q == 1.0) | (q == 2.0) else 1.0))
-
-
 @njit(cache=True)
 def _points(m, l0, n, lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, sin_h, cos_h,
             amplitude, counts, lams, pref, hankel, phase, ratio_table, ratio_num, ratio_den,
@@ -106,7 +82,7 @@ def _points(m, l0, n, lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c
         pt = lane_base[lane] + m
         x = lane_s[lane] * k[pt]
         xa[j] = lane_a[lane] * k[pt]
-        sin_x[j], cos_x[j] = _sincos(x)
+        sin_x[j], cos_x[j] = math.sin(x), math.cos(x)
         inv_x[j] = min(inv_k[pt] / lane_s[lane], 1.0 / 12.0)
     col = 0
     for f in range(2):
@@ -363,7 +339,7 @@ def bessel_ratio(x, table, num, den, out):
     """:func:`.bessel_batch._ratio` of positive ``x`` (any shape, C order) into ``out``:
     the fitted pieces ``table`` (pieces, degree + 1) below 15, ``num / den`` (Horner, in
     ``1/x``) above; the caller handles arguments below the fitted octaves (scipy's values).
-    The same operations bit for bit."""
+    The same operations in the same order (equal to a few ulp, ``tests/test_hydro_analytic.py``)."""
     xf = x.ravel()
     of = out.ravel()
     for i in range(xf.size):

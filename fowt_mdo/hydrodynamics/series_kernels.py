@@ -7,9 +7,9 @@ solve ~1.6 ms in numpy (80 frequencies, 200 m): some 70 Horner passes over small
 2 x 2 x N values and the 14-step downward recurrence, each a numpy call of ~1.5 us whatever
 its size. :func:`families_by_series` and :func:`ive_large` are the same formulas, point by
 point, in the numpy code's operation order (no fast-math: no FMA contraction, no
-reassociation; powers by ``pow`` as numpy's), so the values are the same bit for bit
-(``tests/test_hydro_analytic.py`` checks it). Exponentials stay in numpy (its ``exp`` may
-round differently from libm's).
+reassociation; powers by ``pow`` as numpy's), so the values are the same to a few ulp
+(identical where numpy's ``pow`` is the C library's; ``tests/test_hydro_analytic.py`` states
+the bounds). Exponentials stay in numpy.
 """
 
 from __future__ import annotations
