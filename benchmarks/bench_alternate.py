@@ -21,7 +21,7 @@ CHILD = r"""
 import json, sys, time
 sys.path.insert(0, "{wt}/benchmarks")
 import bench_throughput as b
-from fowt_mdo.evaluate import evaluate_designs
+from fowt_mdo.study.evaluate import evaluate_designs
 out = {{}}
 for kind in ("tlp", "slack", "taut"):
     rows = b.random_designs(kind, {n})

@@ -1,11 +1,11 @@
 """Lines per second of the vectorised catenary against MoorPy's per-line catenary.
 
-The lines are the project's three mooring kinds in equal parts (``fowt_mdo.mooring_lines``
+The lines are the project's three mooring kinds in equal parts (``fowt_mdo.physics.mooring.lines``
 properties): wire TLP tendons (L 150-200 m, 100-1000 t, span 0-5 % of the height), slack
 wire at 45 deg in 60-200 m of water (including lines resting on the seabed) and taut
 polyester at 45 deg (300-1400 t). Timed:
 
-- ``fowt_mdo.catenary.solve`` on ``--lines`` lines at once, cold (own initial guess) and
+- ``fowt_mdo.physics.mooring.catenary.solve`` on ``--lines`` lines at once, cold (own initial guess) and
   warm (started from the solution at spans 0.1 % shorter, as in an equilibrium
   iteration), median of ``--repeats`` runs;
 - the same on batches of 8, 80 and 800 lines (fixed per-call cost of numpy);
@@ -24,16 +24,19 @@ import logging
 import statistics
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from moorpy.Catenary import catenary as moorpy_catenary
 
-from fowt_mdo import catenary as cat
-from fowt_mdo import catenary_reference as numpy_ref
+from fowt_mdo.physics.mooring import catenary as cat
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from oracles import catenary_numpy as numpy_ref  # noqa: E402  (the tests' numpy oracle)
 
 logger = logging.getLogger("bench_catenary")
 
-WIRE = (2.84e9, 1197.0)        # EA [N], w [N/m] (fowt_mdo.mooring_lines, MBL 3050 t)
+WIRE = (2.84e9, 1197.0)        # EA [N], w [N/m] (fowt_mdo.physics.mooring.lines, MBL 3050 t)
 POLYESTER = (4.19e8, 166.0)
 TONNE_FORCE = 9806.65
 

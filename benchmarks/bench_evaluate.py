@@ -26,7 +26,7 @@ CHILD = r"""
 import json, resource, sys, time
 t0 = time.perf_counter()
 import pandas as pd
-from fowt_mdo.evaluate import evaluate_designs
+from fowt_mdo.study.evaluate import evaluate_designs
 t1 = time.perf_counter()
 df = pd.DataFrame([dict(radius_m=10.0, draft_m=29.125, water_depth_m=200.0, mooring="tlp",
                         line_tension_t=488.0, line_angle_deg=90.0, hs_m=6.0)])

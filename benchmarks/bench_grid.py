@@ -1,7 +1,7 @@
 """Convergence of the RMS responses in the frequency grid: band limit and spacing.
 
 Random designs of every class (``bench_throughput.random_designs``, Hs 6 and 10 m) through
-:func:`fowt_mdo.evaluate.evaluate_designs` on three grids: the default (80 points,
+:func:`fowt_mdo.study.evaluate.evaluate_designs` on three grids: the default (80 points,
 0.05-4 rad/s), the same spacing to 6 rad/s (what the band above 4 rad/s adds) and 600 points
 0.01-6 rad/s (what the 0.05 rad/s spacing misses at lightly damped resonances). Prints the
 median and 95th percentile of the relative differences of the RMS values over all rows and
@@ -23,7 +23,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_throughput import random_designs  # noqa: E402
 
 from fowt_mdo.constants import default_omega  # noqa: E402
-from fowt_mdo.evaluate import evaluate_designs  # noqa: E402
+from fowt_mdo.study.evaluate import evaluate_designs  # noqa: E402
 
 COLUMNS = ("rms_surge_m", "rms_heave_m", "rms_pitch_deg", "nacelle_rms_acc_g",
            "windward_rms_t", "free_surface_rms_m")

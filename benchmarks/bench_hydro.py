@@ -2,9 +2,9 @@
 
 Hull r = 10 m, d = 29.125 m, h = 200 m; 200 frequencies evenly spaced over 0.1-2.0 rad/s.
 
-- analytic (:mod:`fowt_mdo.hydrodynamics.analytic`): median wall and CPU time of
+- analytic (:mod:`fowt_mdo.physics.hydrodynamics.analytic`): median wall and CPU time of
   ``--runs`` solves (after one warm-up call, which fills the hull-independent caches);
-- bem (:mod:`fowt_mdo.hydrodynamics.bem`, Capytaine, axisymmetric mesh with lid): one solve
+- bem (:mod:`fowt_mdo.physics.hydrodynamics.bem`, Capytaine, axisymmetric mesh with lid): one solve
   with the cache disabled, timed once (it takes minutes at the default ``"fine"`` mesh).
 
 Prints both times, their ratio, the BEM time per frequency, and the largest difference of
@@ -14,12 +14,12 @@ Usage: ``python benchmarks/bench_hydro.py [--runs 21] [--resolution fine] [--no-
 The machine's load matters: the CPU time of the analytic solve is reported next to its wall
 time, since on a shared machine the wall time overstates the cost.
 
-``--batch``: the batched analytic solver instead (:mod:`fowt_mdo.hydrodynamics.analytic_batch`).
-Hulls per second of :func:`fowt_mdo.hydrodynamics.batch_coefficients` for batches of 1, 10,
+``--batch``: the batched analytic solver instead (:mod:`fowt_mdo.physics.hydrodynamics.analytic_batch`).
+Hulls per second of :func:`fowt_mdo.physics.hydrodynamics.batch_coefficients` for batches of 1, 10,
 100 and 1000 random hulls (radius 4-22 m, draft 2-50 m, depth 60 or 200 m) on the model's
 80-frequency grid, before (the hulls one by one, as ``batch_coefficients`` did) and after,
 medians of ``--repeats`` fresh batches; then the designs per second of
-:func:`fowt_mdo.evaluate.evaluate_designs` on ``--designs`` random TLP designs (default
+:func:`fowt_mdo.study.evaluate.evaluate_designs` on ``--designs`` random TLP designs (default
 frequency grid), before and after. Usage: ``python benchmarks/bench_hydro.py --batch
 [--repeats 3] [--designs 500] [--sizes 1 10 100 1000]``.
 """
@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from fowt_mdo.constants import RHO_WATER, G, default_omega
-from fowt_mdo.hydrodynamics import batch_coefficients, cylinder_coefficients
+from fowt_mdo.physics.hydrodynamics import batch_coefficients, cylinder_coefficients
 
 logger = logging.getLogger(__name__)
 
@@ -137,7 +137,7 @@ def random_tlp_designs(n, seed=0):
 def time_evaluate(n_designs, repeats, baseline):
     """Median wall and CPU seconds of ``evaluate_designs`` on random TLP designs; ``baseline``
     swaps the batched hydrodynamics for the one-by-one loop."""
-    from fowt_mdo.evaluate import evaluate_designs
+    from fowt_mdo.study.evaluate import evaluate_designs
 
     designs = random_tlp_designs(n_designs)
     patch = mock.patch("fowt_mdo.components.hydrodynamics.batch_coefficients",

@@ -3,7 +3,7 @@
 The worked example of Tracy (2007): TLP, radius 10 m, draft 29.125 m, depth 200 m, eight
 tendons at 488 t, sea states Hs 6 and 10 m. One run
 
-1. evaluates it with :func:`fowt_mdo.evaluate.evaluate_designs` (analytic hydrodynamics):
+1. evaluates it with :func:`fowt_mdo.study.evaluate.evaluate_designs` (analytic hydrodynamics):
    first (cold) call in this process, then the median of ``--our-repeats`` calls;
 2. evaluates it with RAFT (``openraft``, optional: ``pip install -e '.[bench]'``) on copies of
    ``benchmarks/raft/TracyTLP_strip.yaml`` (strip theory) and ``TracyTLP_hams.yaml``
@@ -42,7 +42,7 @@ import pandas as pd
 import yaml
 
 from fowt_mdo.constants import HUB_HEIGHT, ROTOR_THRUST, TONNE, WIND_SPEED, G, default_omega
-from fowt_mdo.waves import PM_BETA
+from fowt_mdo.physics.waves import PM_BETA
 
 RADIUS, DRAFT, DEPTH, TENSION_T = 10.0, 29.125, 200.0, 488.0
 HS = (6.0, 10.0)
@@ -116,7 +116,7 @@ def design_table(hs_values):
 
 def set_up_model(rows):
     """``run_model`` of an already set-up problem for ``rows``: one optimiser evaluation."""
-    from fowt_mdo.model import build_problem
+    from fowt_mdo.study.model import build_problem
 
     prob = build_problem(mooring="tlp", num_designs=len(rows))
     prob.setup(check=False)
@@ -135,8 +135,9 @@ def set_up_model(rows):
 
 
 def run_ours(repeats):
-    from fowt_mdo import mooring_lines, turbine
-    from fowt_mdo.evaluate import evaluate_designs
+    from fowt_mdo.physics import turbine
+    from fowt_mdo.physics.mooring import lines as mooring_lines
+    from fowt_mdo.study.evaluate import evaluate_designs
 
     one, both = design_table(HS[:1]), design_table(HS)
     with warnings.catch_warnings():
@@ -165,7 +166,7 @@ def run_ours(repeats):
 
 def ours_with_rotor_damping(ours, b_aero):
     """Our responses again, with RAFT's 6x6 rotor damping in place of our 2T/U (attribution)."""
-    from fowt_mdo import dynamics, waves
+    from fowt_mdo.physics import dynamics, waves
 
     g, w = ours["prob"].get_val, default_omega()
     xi, _ = dynamics.raos(w, mass=g("dynamics.platform_mass_matrix") + g("dynamics.turbine_mass_matrix")[None],
@@ -267,7 +268,7 @@ def run_raft(variant, repeats, work):
         return f"RAFT input {src} not found; variant skipped"
     design, shipped = raft_design(src)
     if variant == "strip_ea":
-        from fowt_mdo import mooring_lines
+        from fowt_mdo.physics.mooring import lines as mooring_lines
 
         design = with_tendon_ea(design, mooring_lines.line_type("tlp")["EA"])
         repeats = 0
@@ -291,7 +292,7 @@ def run_raft(variant, repeats, work):
 
 # ---------------------------------------------------------------------------- hydrodynamics
 def run_hydro(repeats, bem_repeats, skip_bem):
-    from fowt_mdo.hydrodynamics import cylinder_coefficients
+    from fowt_mdo.physics.hydrodynamics import cylinder_coefficients
 
     w = default_omega()
     out = {"omega": w}

@@ -39,7 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from toy_problem import build_toy  # noqa: E402
 
 from fowt_mdo.recorders import HDF5Recorder  # noqa: E402
-from fowt_mdo.study import Study, classify  # noqa: E402
+from fowt_mdo.study.spec import Study, classify  # noqa: E402
 
 KINDS = ("none", "hdf5", "sqlite")
 

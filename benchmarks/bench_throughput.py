@@ -3,7 +3,7 @@
 1. Designs per second: ``evaluate_designs`` on random designs of each class across the
    thesis's design space (radius 4-22 m, volume 2000-15000 m^3, class pretension ranges),
    both sea states (each design evaluated at Hs 6 and 10 m, so a "design" here is two rows),
-   in one process and with ``workers=2`` (two processes, :mod:`fowt_mdo.workers`); median
+   in one process and with ``workers=2`` (two processes, :mod:`fowt_mdo.study.workers`); median
    of ``--repeats`` runs after a warm-up, both measured in the same run.
 2. Peak memory of a 10 000-design sweep: the thesis grid of the TLP at 200 m, Hs 6 and
    10 m (2 x 5439 = 10 878 rows) through ``evaluate_designs`` in a fresh process; peak
@@ -31,8 +31,8 @@ ANGLE = {"tlp": 90.0, "slack": 45.0, "taut": 45.0}
 SWEEP_CHILD = r"""
 import json, resource, time
 import pandas as pd
-from fowt_mdo.evaluate import evaluate_designs
-from fowt_mdo.sweep import thesis_grid
+from fowt_mdo.study.evaluate import evaluate_designs
+from fowt_mdo.study.grid import thesis_grid
 rows = pd.concat([thesis_grid("tlp", water_depth=200.0, hs=hs) for hs in (6.0, 10.0)])
 t = time.perf_counter()
 out = evaluate_designs(rows)
@@ -56,7 +56,7 @@ def random_designs(kind: str, n: int, seed: int = 0) -> pd.DataFrame:
 
 def throughput(n: int, repeats: int, workers: int) -> dict:
     """Designs per second of each class with ``workers`` processes (median of ``repeats``)."""
-    from fowt_mdo.evaluate import evaluate_designs
+    from fowt_mdo.study.evaluate import evaluate_designs
 
     out = {}
     for kind in ("tlp", "slack", "taut"):

@@ -9,7 +9,7 @@ Three checks, for restructurings that must not change the physics (the house's r
    for values that are zero up to rounding); text and boolean columns equal.
 2. **The thesis study's counts**: ``counts.csv`` of ``problems/thesis_study.py`` identical.
 3. **NSGA-II fronts**: the ten problem scripts' seeded runs, hypervolume of each front
-   within 0.5 % of before (:func:`fowt_mdo.pareto.hypervolume`; a genetic algorithm may
+   within 0.5 % of before (:func:`fowt_mdo.optimise.pareto.hypervolume`; a genetic algorithm may
    branch on a last-bit difference, so the fronts themselves may differ).
 
 Usage::
@@ -46,13 +46,13 @@ logger = logging.getLogger("same_results")
 def _api():
     """evaluate_designs, thesis_grid and reference_designs, wherever they live."""
     try:
+        from fowt_mdo.study.spec.evaluate import evaluate_designs
+        from fowt_mdo.study.spec.grid import thesis_grid
+        from fowt_mdo.study.spec.thesis_comparison import reference_designs
+    except ImportError:
         from fowt_mdo.study.evaluate import evaluate_designs
         from fowt_mdo.study.grid import thesis_grid
         from fowt_mdo.study.thesis_comparison import reference_designs
-    except ImportError:
-        from fowt_mdo.evaluate import evaluate_designs
-        from fowt_mdo.sweep import thesis_grid
-        from fowt_mdo.validate import reference_designs
     return evaluate_designs, thesis_grid, reference_designs
 
 
@@ -60,7 +60,7 @@ def _hypervolume():
     try:
         from fowt_mdo.optimise.pareto import hypervolume
     except ImportError:
-        from fowt_mdo.pareto import hypervolume
+        from fowt_mdo.optimise.pareto import hypervolume
     return hypervolume
 
 

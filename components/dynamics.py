@@ -3,8 +3,8 @@
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo import dynamics, waves
-from fowt_mdo.batching import repeated_rows
+from fowt_mdo.physics import dynamics, waves
+from fowt_mdo.physics.batching import repeated_rows
 
 #: every per-design input but the wave height: rows equal in these have the same RAOs
 _DESIGN_INPUTS = ("platform_mass_matrix", "added_mass", "damping", "excitation_re",

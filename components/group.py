@@ -14,9 +14,9 @@ import numpy as np
 import openmdao.api as om
 
 from fowt_mdo.constants import DYNAMIC_PITCH_SIGMA, MOORING_TYPES, default_omega
-from fowt_mdo.hydrodynamics import BACKENDS
-from fowt_mdo.hydrostatics import CONVENTIONS
-from fowt_mdo.waves import SPECTRA
+from fowt_mdo.physics.hydrodynamics import BACKENDS
+from fowt_mdo.physics.hydrostatics import CONVENTIONS
+from fowt_mdo.physics.waves import SPECTRA
 
 from .dynamics import DynamicsComp
 from .hydrodynamics import HydrodynamicsComp

@@ -3,7 +3,7 @@
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo.hydrodynamics import BACKENDS, batch_coefficients
+from fowt_mdo.physics.hydrodynamics import BACKENDS, batch_coefficients
 
 
 class HydrodynamicsComp(om.ExplicitComponent):

@@ -2,7 +2,7 @@
 
 import openmdao.api as om
 
-from fowt_mdo import hydrostatics
+from fowt_mdo.physics import hydrostatics
 
 
 class HydrostaticsComp(om.ExplicitComponent):

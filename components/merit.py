@@ -3,9 +3,9 @@
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo import criteria
 from fowt_mdo.constants import DYNAMIC_PITCH_SIGMA, MOORING_TYPES, PITCH
-from fowt_mdo.hydrostatics import CONVENTIONS
+from fowt_mdo.physics import criteria
+from fowt_mdo.physics.hydrostatics import CONVENTIONS
 
 _FLAG_INPUTS = {  # flag name -> input carrying it
     "mooring_zero_offset": "mooring_zero_failed", "static_equilibrium": "no_equilibrium",

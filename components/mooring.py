@@ -3,8 +3,9 @@
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo import mooring, statics
 from fowt_mdo.constants import MOORING_TYPES
+from fowt_mdo.physics import statics
+from fowt_mdo.physics.mooring import system as mooring
 
 
 def _declare(comp):

@@ -2,8 +2,8 @@
 
 import openmdao.api as om
 
-from fowt_mdo import platform
 from fowt_mdo.constants import RHO_WATER
+from fowt_mdo.physics import platform
 
 
 class PlatformComp(om.ExplicitComponent):

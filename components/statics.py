@@ -1,6 +1,6 @@
 """Statics block: steady surge, heave and pitch under thrust, an implicit component.
 
-The residual is the net steady force of :func:`fowt_mdo.statics.residual` with the nonlinear
+The residual is the net steady force of :func:`fowt_mdo.physics.statics.residual` with the nonlinear
 MoorPy mooring force; its Jacobian uses the mooring stiffness at the current offset.
 
 The component solves itself (``solve_nonlinear``): a Newton iteration per design, batched,
@@ -15,9 +15,10 @@ the mooring block's equilibrium check.
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo import mooring, statics
-from fowt_mdo.batching import repeated_rows
 from fowt_mdo.constants import MOORING_TYPES
+from fowt_mdo.physics import statics
+from fowt_mdo.physics.batching import repeated_rows
+from fowt_mdo.physics.mooring import system as mooring
 
 #: inputs that make two rows the same statics problem
 _DESIGN_INPUTS = ("radius", "draft", "water_depth", "line_length", "line_angle", "f3")

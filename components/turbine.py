@@ -2,7 +2,7 @@
 
 import openmdao.api as om
 
-from fowt_mdo import turbine
+from fowt_mdo.physics import turbine
 
 
 class TurbineComp(om.ExplicitComponent):

@@ -9,7 +9,7 @@ logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 # In the repository, components/ and recorders/ sit beside fowt_mdo/ and are installed as
 # fowt_mdo.components and fowt_mdo.recorders. When Python imports fowt_mdo from a source
-# checkout instead of site-packages (e.g. `python -m fowt_mdo.evaluate` run from the
+# checkout instead of site-packages (e.g. `python -m fowt_mdo.study.evaluate` run from the
 # repository root, which puts the root first on sys.path), let the two subpackages resolve
 # to those folders too.
 _here = Path(__file__).resolve().parent

@@ -8,10 +8,10 @@
     run_problem problems/thesis_study.py [--run-dir DIR] [--resume] [...]
 
 ``--sweep`` evaluates the thesis's full-factorial grid of the problem's class, depth and
-sea state instead of running NSGA-II (:mod:`fowt_mdo.study_sweep`; default folder
+sea state instead of running NSGA-II (:mod:`fowt_mdo.study.sweep`; default folder
 ``runs/<problem>_sweep/``); ``--radii`` and ``--volumes`` restrict the grid (quick looks,
-tests). A script defining a :class:`fowt_mdo.thesis_study.ThesisStudy` runs the thesis's
-ten cases and writes the study report (:mod:`fowt_mdo.thesis_study`).
+tests). A script defining a :class:`fowt_mdo.study.campaign.ThesisStudy` runs the thesis's
+ten cases and writes the study report (:mod:`fowt_mdo.study.campaign`).
 
 The run folder (default ``runs/<problem>/``) holds ``record.h5`` (every evaluation and
 generation, :mod:`fowt_mdo.recorders`), ``pareto.csv``, the PNG views of the front,
@@ -48,7 +48,7 @@ import tempfile
 import warnings
 from pathlib import Path
 
-from fowt_mdo import console
+from fowt_mdo.study import console
 
 logger = logging.getLogger("fowt_mdo.cli")
 PROG = "run_problem"
@@ -93,7 +93,7 @@ def _radii(text: str) -> list:
             from None
     if not values or any(not v > 0 for v in values):
         raise argparse.ArgumentTypeError(f"radii must be positive numbers [m], got {text!r}")
-    from fowt_mdo.criteria import range_error
+    from fowt_mdo.physics.criteria import range_error
 
     beyond = next(filter(None, (range_error("radius", v) for v in values)), None)
     if beyond:
@@ -112,8 +112,15 @@ def main(argv=None) -> int:
     return _run_checked(study, args)
 
 
+def run(study, argv=None) -> None:
+    """What a problem script's ``if __name__ == "__main__": run(study)`` does: run its
+    :class:`~fowt_mdo.study.Study` (or :class:`~fowt_mdo.study.campaign.ThesisStudy`) as
+    ``run_problem`` would, with ``argv`` (default ``sys.argv[1:]``), then exit with the code."""
+    sys.exit(run_study(study, sys.argv[1:] if argv is None else list(argv)))
+
+
 def run_study(study, argv) -> int:
-    """Run ``study`` (from a problem script's ``run``) with command-line ``argv``."""
+    """Run ``study`` with command-line ``argv``; return the exit code."""
     try:
         args = _parser(False).parse_args(list(argv))
     except UsageError as err:
@@ -123,7 +130,7 @@ def run_study(study, argv) -> int:
 
 def load_study(path):
     """The ``study`` defined by the problem script at ``path`` (raise UsageError if none)."""
-    from fowt_mdo.study import Study
+    from fowt_mdo.study.spec import Study
 
     path = Path(path)
     if not path.is_file():
@@ -138,7 +145,7 @@ def load_study(path):
     except Exception as err:  # noqa: BLE001 -- any failure of a user script is bad input
         raise UsageError(f"problem script {path} failed: {type(err).__name__}: {err}") from None
     study = namespace.get("study")
-    from fowt_mdo.thesis_study import ThesisStudy
+    from fowt_mdo.study.campaign import ThesisStudy
 
     if not isinstance(study, (Study, ThesisStudy)):
         raise UsageError(f"problem script {path} defines no `study = Study(...)`")
@@ -175,10 +182,10 @@ def _run_checked(study, args) -> int:
 
 def _dispatch(study, args) -> int:
     """NSGA-II run, sweep, or the thesis study, as the script and the options say."""
-    from fowt_mdo.study import Study
+    from fowt_mdo.study.spec import Study
 
     if not isinstance(study, Study):  # a ThesisStudy (problems/thesis_study.py)
-        from fowt_mdo.thesis_study import run_cli
+        from fowt_mdo.study.campaign import run_cli
 
         _not_under_mpirun("the thesis study (it starts its own worker processes)")
         try:
@@ -204,7 +211,7 @@ class _QuietExit(Exception):
 def _not_under_mpirun(what: str) -> None:
     """Refuse ``what`` under ``mpirun -n N > 1``: rank 0 says why in one line, every rank
     exits 2 (a run that every rank would repeat, writing the same folder)."""
-    from fowt_mdo import driver_mpi
+    from fowt_mdo.optimise import mpi as driver_mpi
 
     if driver_mpi.world_size() > 1:
         if driver_mpi.is_worker():
@@ -214,10 +221,10 @@ def _not_under_mpirun(what: str) -> None:
 
 def _run_sweep(study, args) -> int:
     from fowt_mdo.recorders import read_run
-    from fowt_mdo.report import format_table, report_table
-    from fowt_mdo.study_sweep import RECORD as SWEEP_RECORD
-    from fowt_mdo.study_sweep import run_sweep, summary_line
-    from fowt_mdo.sweep import N_VOLUMES
+    from fowt_mdo.study.grid import N_VOLUMES
+    from fowt_mdo.study.report import format_table, report_table
+    from fowt_mdo.study.sweep import RECORD as SWEEP_RECORD
+    from fowt_mdo.study.sweep import run_sweep, summary_line
 
     if args.resume or args.n2:
         raise UsageError("--sweep cannot be combined with --resume or --n2")
@@ -244,7 +251,7 @@ def _sweep_progress(report) -> None:
 
 
 def _run(study, args) -> int:
-    from fowt_mdo import driver_mpi
+    from fowt_mdo.optimise import mpi as driver_mpi
     from fowt_mdo.recorders import HDF5Recorder
 
     try:
@@ -299,7 +306,7 @@ def _locked_and_logged(run_dir: Path):
 
 
 def _recorder(cls, study, record):
-    from fowt_mdo.study import classify
+    from fowt_mdo.study.spec import classify
 
     return cls(record, run_info={"name": study.name, "specification": study.to_dict(),
                                  "seed": study.seed},
@@ -329,7 +336,7 @@ def _plan(study, args, prob, recorder, record: Path) -> bool:
     """Check the record against the run; return True when generations remain to run."""
     from fowt_mdo.recorders import RecordError, check_same_problem, load_checkpoint
     from fowt_mdo.recorders.resume import remove_stale_temp
-    from fowt_mdo.study import NOT_IDENTIFYING
+    from fowt_mdo.study.spec import NOT_IDENTIFYING
 
     remove_stale_temp(record)
     if not record.exists():
@@ -402,7 +409,7 @@ def _clock(seconds: float) -> str:
 
 def _finish(study, record: Path, run_dir: Path) -> None:
     from fowt_mdo.recorders import read_run
-    from fowt_mdo.report import format_table, plot_front, report_table
+    from fowt_mdo.study.report import format_table, plot_front, report_table
 
     run = read_run(record)
     table = report_table(run.pareto)

@@ -92,7 +92,7 @@ MAX_WATER_DEPTH = 3000.0  # m
 MAX_HULL_RADIUS = 100.0   # m
 
 #: line material of each mooring type: names in MoorPy 1.3's MoorProps_default.yaml
-#: (``moorpy.helpers.getLineProps``); choice and resulting EA / weight in fowt_mdo.mooring_lines.
+#: (``moorpy.helpers.getLineProps``); choice and resulting EA / weight in fowt_mdo.physics.mooring.lines.
 #: Wire rope for the TLP tendons and the slack catenary (a chain of 3050 t MBL hangs ~113 t
 #: from the keel in 200 m of water, far above [T]'s 47-54 t slack pretensions), polyester
 #: for the taut catenary.

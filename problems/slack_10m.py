@@ -4,7 +4,8 @@ Design space of Tracy (2007): radius 4-22 m, draft 2-50 m (the 2000-15000 m^3 vo
 is a constraint); pretension 30-150 t per line; line angle 45 deg (the class default).
 """
 
-from fowt_mdo.study import Study, run
+from fowt_mdo.cli import run
+from fowt_mdo.study import Study
 
 study = Study(
     "slack_10m", mooring="slack", water_depth=200.0, hs=10.0,

@@ -4,10 +4,11 @@
 moorings at 200 m and Hs 6 and 10 m, and TLP and slack at 60 m, runs NSGA-II on
 each case (population 100 x 40 generations, for the hypervolume comparison), evaluates the
 thesis's named designs, and writes ``report.md`` and ``counts.csv`` to ``runs/thesis_study/``
-(see :mod:`fowt_mdo.thesis_study`). ``--radii 8,12 --volumes 3`` gives a quick look.
+(see :mod:`fowt_mdo.study.campaign`). ``--radii 8,12 --volumes 3`` gives a quick look.
 """
 
-from fowt_mdo.thesis_study import ThesisStudy, run
+from fowt_mdo.cli import run
+from fowt_mdo.study.campaign import ThesisStudy
 
 study = ThesisStudy("thesis_study", seed=1, workers=2)
 

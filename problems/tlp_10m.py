@@ -4,7 +4,8 @@ Design space of Tracy (2007): radius 4-22 m, draft 2-50 m (the 2000-15000 m^3 vo
 is a constraint); pretension 20-1400 t per line (the sweep's Pareto TLPs reach down to 70 t); line angle 90 deg.
 """
 
-from fowt_mdo.study import Study, run
+from fowt_mdo.cli import run
+from fowt_mdo.study import Study
 
 study = Study(
     "tlp_10m", mooring="tlp", water_depth=200.0, hs=10.0,

@@ -2,7 +2,7 @@
 
 Attach :class:`HDF5Recorder` to a driver (``prob.driver.add_recorder(rec)``). Every model
 run is buffered in memory (a few microseconds per case); the driver's
-``commit_generation`` hook (:class:`fowt_mdo.driver.NSGA2Driver` calls it once per
+``commit_generation`` hook (:class:`fowt_mdo.optimise.nsga2.NSGA2Driver` calls it once per
 generation) writes the buffered cases, the surviving population, the current Pareto set and
 the algorithm checkpoint in one transaction. The layout is described in
 :mod:`fowt_mdo.recorders.schema`.

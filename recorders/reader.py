@@ -7,7 +7,7 @@
 Values are in the model's SI units under the model's names (``radius`` [m],
 ``line_tension`` [N], ``displacement`` [kg], ``nacelle_rms_acc`` [m/s**2], ...):
 ``run.units`` maps each column to its unit. ``pareto.csv`` and the printed tables are
-:func:`fowt_mdo.report.report_table` of these, in the thesis's g and tonnes with the unit
+:func:`fowt_mdo.study.report.report_table` of these, in the thesis's g and tonnes with the unit
 in the name (``displacement_t``, ...). ``run.metadata`` is a plain dict.
 """
 
@@ -64,7 +64,7 @@ class RunRecord:
     def units(self) -> dict:
         """Unit of each column of ``cases`` that has one, as OpenMDAO spells it (``"m"``,
         ``"N"``, ``"kg"``, ``"m/s**2"``; ``eval_seconds``: ``"s"``). Margins and flags are
-        dimensionless and absent; :data:`fowt_mdo.report.REPORT_UNITS` converts to the
+        dimensionless and absent; :data:`fowt_mdo.study.report.REPORT_UNITS` converts to the
         report's units."""
         out = {}
         for var in self.metadata["variables"].values():

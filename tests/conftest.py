@@ -1,7 +1,7 @@
 """Shared fixtures (the thesis reference data) and the kind of every test (markers).
 
 The thesis data are the copies shipped in ``fowt_mdo/data`` (see its README.md), read
-through the loaders of :mod:`fowt_mdo.validate`, the one place that reads them.
+through the loaders of :mod:`fowt_mdo.study.thesis_comparison`, the one place that reads them.
 
 Markers, registered in pyproject.toml: ``unit`` (physics and numerical kernels, no
 OpenMDAO problem), ``integration`` (the OpenMDAO model, recorder, driver, evaluate and
@@ -24,7 +24,7 @@ if not any(key in os.environ for key in ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE")):
 KINDS = ("unit", "integration", "end_to_end")
 #: the kind of the tests of each module
 MODULE_KIND = {
-    "test_catenary": "unit", "test_dynamics": "unit", "test_hydro_analytic": "unit",
+    "test_catenary": "unit", "test_layers": "unit", "test_dynamics": "unit", "test_hydro_analytic": "unit",
     "test_hydro_bem": "unit", "test_mooring": "unit", "test_platform": "unit",
     "test_waves_turbine": "unit",
     "test_model": "integration", "test_evaluate_workers": "integration",
@@ -75,7 +75,7 @@ def pytest_collection_modifyitems(config, items):
 @pytest.fixture(scope="session")
 def thesis_designs() -> pd.DataFrame:
     """The thesis's named designs (``fowt_mdo/data/thesis_designs.csv``)."""
-    from fowt_mdo.validate import reference_designs
+    from fowt_mdo.study.thesis_comparison import reference_designs
 
     return reference_designs()
 
@@ -83,6 +83,6 @@ def thesis_designs() -> pd.DataFrame:
 @pytest.fixture(scope="session")
 def thesis_example() -> dict:
     """The thesis's worked example (``fowt_mdo/data/thesis_example.yaml``)."""
-    from fowt_mdo.validate import reference_example
+    from fowt_mdo.study.thesis_comparison import reference_example
 
     return reference_example()

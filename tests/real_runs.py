@@ -18,7 +18,8 @@ SCRIPT = '''"""Test problem: slack catenary, 200 m, Hs 6 m, around the thesis's 
 
 import numpy as np
 
-from fowt_mdo.study import Study, run
+from fowt_mdo.cli import run
+from fowt_mdo.study import Study
 
 study = Study(
     "e2e_slack", mooring="slack", water_depth=200.0, hs=6.0,

@@ -1,4 +1,4 @@
-"""Tests of the vectorised elastic catenary ``fowt_mdo.catenary``.
+"""Tests of the vectorised elastic catenary ``fowt_mdo.physics.mooring.catenary``.
 
 Order: analytic limits, a round trip through the textbook equations, invariances and
 smoothness, then MoorPy 1.3 (``moorpy.Catenary.catenary`` with ``CB = 0``) on a few
@@ -14,7 +14,7 @@ Tolerances
 * MoorPy's analytic stiffness (inverse of its Jacobian at its last iterate):
   ``1e-4`` of the largest entry.
 * Own central differences: ``1e-6`` of the largest entry.
-* Compiled kernel against the numpy reference (:mod:`fowt_mdo.catenary_reference`): a few
+* Compiled kernel against the numpy reference (``tests/oracles/catenary_numpy.py``): a few
   to a few million machine epsilons of each output's natural scale (forces of ``T + EA``),
   chosen to cover a libm one ulp off (``tests/ulp_twin.py``; see ``KERNEL_BOUND``); NaN
   patterns and integer/boolean/string outputs equal.
@@ -29,12 +29,12 @@ import sys
 import numpy as np
 import pytest
 from moorpy.Catenary import catenary as moorpy_catenary
+from oracles import catenary_numpy as numpy_ref
 from ulp_twin import ulp_twin
 
-from fowt_mdo import catenary as cat
-from fowt_mdo import catenary_reference as numpy_ref
+from fowt_mdo.physics.mooring import catenary as cat
 
-# line properties of fowt_mdo.mooring_lines (MoorPy wire / polyester at MBL 3050 t)
+# line properties of fowt_mdo.physics.mooring.lines (MoorPy wire / polyester at MBL 3050 t)
 WIRE = {"ea": 2.84e9, "w": 1197.0}
 POLYESTER = {"ea": 4.19e8, "w": 166.0}
 TONNE_FORCE = 9806.65  # N
@@ -528,7 +528,7 @@ def test_compiled_fairlead_force_matches_numpy_reference():
 
 
 def test_kernel_constants_match():
-    from fowt_mdo import catenary_kernel as ck
+    from fowt_mdo.physics.mooring import catenary_kernel as ck
     for name in ("STEP_SHRINK", "H_FLOOR", "SERIES_X", "GUESS_ITER"):
         assert getattr(ck, name) == getattr(cat, name), name
     assert [cat.REGIMES[c] for c in (ck.SUSPENDED, ck.TOUCHDOWN, ck.SLACK, ck.INFEASIBLE)] == \

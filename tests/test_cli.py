@@ -14,7 +14,7 @@ import real_runs
 from fowt_mdo import cli
 from fowt_mdo.constants import TONNE, G
 from fowt_mdo.recorders import RunLock, read_run
-from fowt_mdo.study import Study
+from fowt_mdo.study.spec import Study
 
 REPO = Path(__file__).resolve().parents[1]
 PROBLEMS = sorted((REPO / "problems").glob("*.py"))
@@ -119,7 +119,7 @@ def test_bad_scripts_and_options(tmp_path, capsys):
     (tmp_path / "broken.py").write_text("import no_such_module_here\n")
     _bad(capsys, [tmp_path / "broken.py"], "ModuleNotFoundError")
     (tmp_path / "invalid.py").write_text(
-        "from fowt_mdo.study import Study\nstudy = Study('bad', mooring='spar', "
+        "from fowt_mdo.study.spec import Study\nstudy = Study('bad', mooring='spar', "
         "water_depth=200.0, hs=6.0, line_tension_t=(1.0, 2.0))\n")
     _bad(capsys, [tmp_path / "invalid.py"], "mooring: unknown mooring 'spar'")
     _bad(capsys, [script, "--frobnicate"], "unrecognized arguments: --frobnicate")
@@ -144,7 +144,7 @@ def test_problem_scripts_define_valid_studies():
     names = {p.stem for p in PROBLEMS}
     assert names >= {"tlp_6m", "tlp_10m", "slack_6m", "slack_10m", "taut_6m", "taut_10m",
                      "tlp_6m_60m", "tlp_10m_60m", "slack_6m_60m"}
-    from fowt_mdo.thesis_study import ThesisStudy
+    from fowt_mdo.study.campaign import ThesisStudy
 
     for path in PROBLEMS:
         study = cli.load_study(path)

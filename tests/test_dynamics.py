@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from fowt_mdo import dynamics, platform, waves
 from fowt_mdo.constants import HEAVE, PITCH, RHO_WATER, SURGE, G
-from fowt_mdo.hydrodynamics import cylinder_coefficients
+from fowt_mdo.physics import dynamics, platform, waves
+from fowt_mdo.physics.hydrodynamics import cylinder_coefficients
 
 
 def test_natural_frequency_solves_its_own_definition():

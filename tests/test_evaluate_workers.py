@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fowt_mdo.batching import repeated_rows
-from fowt_mdo.evaluate import evaluate_designs
+from fowt_mdo.physics.batching import repeated_rows
+from fowt_mdo.study.evaluate import evaluate_designs
 
 OMEGA = np.linspace(0.1, 3.5, 35)
 
@@ -103,11 +103,11 @@ def test_repeated_rows_reconstructs_every_row(pairs):
 def test_cli_workers(tmp_path):
     src, out = tmp_path / "in.csv", tmp_path / "out.csv"
     _designs().iloc[:6].to_csv(src, index=False)
-    bad = subprocess.run([sys.executable, "-m", "fowt_mdo.evaluate", str(src), "--out", str(out),
+    bad = subprocess.run([sys.executable, "-m", "fowt_mdo.study.evaluate", str(src), "--out", str(out),
                           "--workers", "0"], capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and not out.exists()
     assert bad.stderr.strip().splitlines() == ["error: --workers must be at least 1, got 0"]
-    run = subprocess.run([sys.executable, "-m", "fowt_mdo.evaluate", str(src), "--out", str(out),
+    run = subprocess.run([sys.executable, "-m", "fowt_mdo.study.evaluate", str(src), "--out", str(out),
                           "--workers", "2"], capture_output=True, text=True, timeout=300)
     assert run.returncode == 1 and "Traceback" not in run.stderr   # row 3 is bad input
     res = pd.read_csv(out)

@@ -1,4 +1,4 @@
-"""Matched eigenfunction backend for the truncated cylinder (fowt_mdo.hydrodynamics.analytic).
+"""Matched eigenfunction backend for the truncated cylinder (fowt_mdo.physics.hydrodynamics.analytic).
 
 Order: the building blocks against scipy (dispersion roots, Bessel ratios, Gegenbauer
 transforms); analytic limits (long waves); identities that an error of sign or factor
@@ -20,7 +20,7 @@ from scipy import special
 from ulp_twin import ulp_twin
 
 from fowt_mdo.constants import RHO_WATER, G, default_omega
-from fowt_mdo.hydrodynamics import (
+from fowt_mdo.physics.hydrodynamics import (
     analytic,
     analytic_batch,
     batch_coefficients,
@@ -30,7 +30,7 @@ from fowt_mdo.hydrodynamics import (
     eigen,
     inner_batch,
 )
-from fowt_mdo.hydrodynamics.eigen import evanescent_wavenumbers, propagating_wavenumber
+from fowt_mdo.physics.hydrodynamics.eigen import evanescent_wavenumbers, propagating_wavenumber
 
 DATA = Path(__file__).resolve().parent / "data"
 #: hulls spanning the study: barge, worked example, spar, shallow site
@@ -428,7 +428,7 @@ def test_galerkin_solves_equal_direct_complex_solves():
     negative definite systems of the solver's shape (broadcast right-hand sides); a NaN
     system gives NaN. Tolerance: 1e-12 of the largest solution entry (the systems are
     conditioned to ~1e2, so the two orders of operations differ by ~1e-14)."""
-    from fowt_mdo.hydrodynamics import linalg_batch
+    from fowt_mdo.physics.hydrodynamics import linalg_batch
 
     rng = np.random.default_rng(1)
     nc, nw, n, k = 3, 5, 10, 12

@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 
 from fowt_mdo.constants import RHO_WATER, G
-from fowt_mdo.hydrodynamics import bem, bem_cache, cylinder_coefficients
+from fowt_mdo.physics.hydrodynamics import bem, bem_cache, cylinder_coefficients
 
 DATA = Path(__file__).resolve().parent / "data"
 REFERENCE_HULLS = {"barge": (22.0, 4.0, 200.0), "example": (10.0, 29.125, 200.0),

@@ -9,10 +9,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fowt_mdo import dynamics, mooring, turbine, waves
 from fowt_mdo.constants import PITCH, RHO_WATER, TONNE, G
-from fowt_mdo.evaluate import evaluate_designs
-from fowt_mdo.model import build_problem
+from fowt_mdo.physics import dynamics, turbine, waves
+from fowt_mdo.physics.mooring import system as mooring
+from fowt_mdo.study.evaluate import evaluate_designs
+from fowt_mdo.study.model import build_problem
 
 OMEGA = np.linspace(0.1, 3.5, 35)
 EXAMPLE = dict(radius=10.0, draft=29.125, water_depth=200.0, line_tension=488.0 * TONNE * G,
@@ -146,7 +147,7 @@ def test_cli_reports_bad_rows_and_still_writes_the_good(tmp_path):
     src = tmp_path / "in.csv"
     pd.DataFrame([good] + bad).to_csv(src, index=False)
     out = tmp_path / "out.csv"
-    proc = subprocess.run([sys.executable, "-m", "fowt_mdo.evaluate", str(src), "--out", str(out)],
+    proc = subprocess.run([sys.executable, "-m", "fowt_mdo.study.evaluate", str(src), "--out", str(out)],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode != 0
     lines = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
@@ -161,7 +162,7 @@ def test_cli_reports_bad_rows_and_still_writes_the_good(tmp_path):
 
 
 def test_cli_missing_file_is_one_line(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "fowt_mdo.evaluate", str(tmp_path / "nope.csv"),
+    proc = subprocess.run([sys.executable, "-m", "fowt_mdo.study.evaluate", str(tmp_path / "nope.csv"),
                            "--out", str(tmp_path / "o.csv")], capture_output=True, text=True)
     assert proc.returncode == 2
     assert len(proc.stderr.strip().splitlines()) == 1 and "nope.csv" in proc.stderr
@@ -169,7 +170,7 @@ def test_cli_missing_file_is_one_line(tmp_path):
 
 def test_inputs_beyond_the_models_range_are_rejected_by_name():
     """A 1e9 m depth once asked the hydrodynamics for tens of GB: now an input error."""
-    from fowt_mdo.hydrodynamics import cylinder_coefficients
+    from fowt_mdo.physics.hydrodynamics import cylinder_coefficients
 
     with pytest.raises(ValueError, match="depth"):
         cylinder_coefficients(10.0, 29.0, 1e9, OMEGA)

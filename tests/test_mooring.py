@@ -1,4 +1,4 @@
-"""Tests of the mooring adapter (fowt_mdo.mooring, fowt_mdo.mooring_lines, mooring_batch).
+"""Tests of the mooring adapter (fowt_mdo.physics.mooring: system, lines, batch).
 
 Order: analytic benchmarks, consistency of the analytic derivatives with central finite
 differences (of our own force and of MoorPy's own line tensions), agreement with MoorPy's
@@ -18,7 +18,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fowt_mdo import mooring, mooring_batch
 from fowt_mdo.constants import (
     LEEWARD_GROUP,
     LINE_BREAKING_LOAD,
@@ -34,7 +33,9 @@ from fowt_mdo.constants import (
     WINDWARD_GROUP,
     G,
 )
-from fowt_mdo.mooring_lines import hanging_length
+from fowt_mdo.physics.mooring import batch as mooring_batch
+from fowt_mdo.physics.mooring import system as mooring
+from fowt_mdo.physics.mooring.lines import hanging_length
 
 #: one representative design per class: (radius, draft, depth, pretension [t], angle)
 DESIGNS = {

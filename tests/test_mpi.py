@@ -18,7 +18,7 @@ import pytest
 import real_runs
 from toy_problem import run_toy
 
-from fowt_mdo import driver_mpi
+from fowt_mdo.optimise import mpi as driver_mpi
 from fowt_mdo.recorders import RunLock, read_run
 
 #: Open MPI's wheel (test extra) puts mpirun beside the interpreter; else a system one
@@ -81,7 +81,7 @@ def test_a_refusing_rank_0_does_not_leave_the_workers_waiting(tmp_path):
 
 
 class _TwoRanksInOneProcess:
-    """:class:`fowt_mdo.driver_mpi.Ranks` without the transport: the population cut in two
+    """:class:`fowt_mdo.optimise.mpi.Ranks` without the transport: the population cut in two
     parts, each evaluated unrecorded as a worker rank does, the runs gathered in order."""
 
     active, calls = True, 0

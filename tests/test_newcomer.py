@@ -20,9 +20,11 @@ import pandas as pd
 import pytest
 import real_runs
 
-from fowt_mdo import cli, evaluate, report, validate
-from fowt_mdo.model import COMPILING, announce_compilation
+from fowt_mdo import cli
 from fowt_mdo.recorders import read_run
+from fowt_mdo.study import evaluate, report
+from fowt_mdo.study import thesis_comparison as validate
+from fowt_mdo.study.model import COMPILING, announce_compilation
 
 REPO = Path(__file__).resolve().parents[1]
 EXE = Path(sys.executable).parent
@@ -46,7 +48,7 @@ def _one_error_line(capsys, prefix="run_problem: error: ") -> str:
 def test_compilation_notice_is_one_line_and_only_when_numba_compiles(caplog):
     import numba
 
-    caplog.set_level("INFO", logger="fowt_mdo.model")
+    caplog.set_level("INFO", logger="fowt_mdo.study.model")
     first, second = numba.njit(lambda x: x + 1), numba.njit(lambda x: 2 * x)
     with announce_compilation():
         first(1)

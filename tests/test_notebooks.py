@@ -15,13 +15,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fowt_mdo import waves
 from fowt_mdo.constants import default_omega
-from fowt_mdo.criteria import CONSTRAINT_NAMES
-from fowt_mdo.evaluate import evaluate_designs
-from fowt_mdo.pareto import OBJECTIVE_COLUMNS, hypervolume, non_dominated
+from fowt_mdo.optimise.pareto import OBJECTIVE_COLUMNS, hypervolume, non_dominated
+from fowt_mdo.physics import waves
+from fowt_mdo.physics.criteria import CONSTRAINT_NAMES
 from fowt_mdo.recorders import read_run
-from fowt_mdo.sweep import thesis_grid
+from fowt_mdo.study.evaluate import evaluate_designs
+from fowt_mdo.study.grid import thesis_grid
 
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
@@ -201,8 +201,8 @@ def test_pareto_notebook_counts_and_front_are_the_library_numbers(pareto_fronts,
 
 def test_pareto_notebook_nsga_run_is_the_library_run(pareto_fronts, tmp_path):
     """The same seeded NSGA-II run, made here: the notebook reports its numbers."""
-    from fowt_mdo.report import report_table
-    from fowt_mdo.thesis_study import ThesisStudy, run_nsga
+    from fowt_mdo.study.campaign import ThesisStudy, run_nsga
+    from fowt_mdo.study.report import report_table
 
     plan = ThesisStudy(pop_size=POP, generations=GENERATIONS, radii=RADII, n_volumes=N_VOLUMES)
     run_nsga(plan.case_study(*CASE), tmp_path)

@@ -18,12 +18,13 @@ import io
 import numpy as np
 import pytest
 
-from fowt_mdo import cli, dynamics, platform
+from fowt_mdo import cli
+from fowt_mdo.physics import dynamics, platform
 from fowt_mdo.recorders import read_run
 
 OMEGA = "np.linspace(0.1, 3.5, 16)"
 SCRIPT = '''import numpy as np
-from fowt_mdo.study import Study
+from fowt_mdo.study.spec import Study
 study = Study("{name}", mooring="{mooring}", water_depth=200.0, hs=6.0, radius=(4.0, 22.0),
               draft=(2.0, 50.0), line_tension_t={tension}, pop_size={pop}, generations=2,
               seed={seed}, omega={omega})

@@ -4,8 +4,9 @@ ballast, a residual of the buoyancy balance, within 2 % of the buoyancy)."""
 import numpy as np
 import pytest
 
-from fowt_mdo import hydrostatics, mooring, platform, turbine
 from fowt_mdo.constants import RHO_CONCRETE, RHO_WATER, TONNE, G
+from fowt_mdo.physics import hydrostatics, platform, turbine
+from fowt_mdo.physics.mooring import system as mooring
 
 R, D = 10.0, 29.125  # the worked example (draft printed 29, on the volume grid 29.125)
 MOORING = {"TLP": "tlp", "slack catenary": "slack", "taut catenary": "taut"}

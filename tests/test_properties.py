@@ -7,7 +7,7 @@ import pandas as pd
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fowt_mdo.evaluate import evaluate_designs
+from fowt_mdo.study.evaluate import evaluate_designs
 
 OMEGA = np.linspace(0.1, 3.0, 16)
 MERIT = ["nacelle_rms_acc_g", "displacement_t", "windward_max_t", "leeward_max_t"]

@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 from toy_problem import build_toy, run_toy
 
-from fowt_mdo import constants, criteria
+from fowt_mdo import constants
+from fowt_mdo.physics import criteria
 from fowt_mdo.recorders import HDF5Recorder, RecordError, read_run
 from fowt_mdo.recorders.reader import read_metadata
-from fowt_mdo.study import Study, classify
+from fowt_mdo.study.spec import Study, classify
 
 OMEGA = np.linspace(0.1, 3.5, 30)
 

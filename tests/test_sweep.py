@@ -8,12 +8,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fowt_mdo import criteria
 from fowt_mdo.constants import TONNE, G
-from fowt_mdo.pareto import HV_REFERENCE, HV_SCALES, hypervolume, non_dominated
+from fowt_mdo.optimise.pareto import HV_REFERENCE, HV_SCALES, hypervolume, non_dominated
+from fowt_mdo.physics import criteria
 from fowt_mdo.recorders import read_run
-from fowt_mdo.study import Study
-from fowt_mdo.sweep import thesis_grid, thesis_hulls
+from fowt_mdo.study.grid import thesis_grid, thesis_hulls
+from fowt_mdo.study.spec import Study
 
 PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 SMALL = {"radii": (8.0, 12.0), "n_volumes": 3}  # 6 hulls
@@ -60,8 +60,8 @@ def test_hypervolume_of_a_box_and_of_a_dominated_point():
 
 
 def test_restricted_grid():
-    from fowt_mdo.study_report import thesis_counts
-    from fowt_mdo.sweep import LEVELS
+    from fowt_mdo.study.campaign_report import thesis_counts
+    from fowt_mdo.study.grid import LEVELS
 
     assert len(thesis_hulls()) == 777
     for row in thesis_counts().itertuples():  # the whole grid is the thesis's design count
@@ -79,7 +79,7 @@ def test_restricted_grid():
 # ---------------------------------------------------------------------- a small sweep
 @pytest.fixture(scope="module")
 def tlp_sweep(tmp_path_factory):
-    from fowt_mdo.study_sweep import run_sweep
+    from fowt_mdo.study.sweep import run_sweep
 
     study = Study("tlp_small", mooring="tlp", water_depth=200.0, hs=6.0,
                   line_tension_t=(100.0, 1400.0))
@@ -124,7 +124,7 @@ def test_sweep_counts_acceptable_and_pareto(tlp_sweep):
 
 def test_sweep_equals_evaluate_under_both_conventions(tlp_sweep):
     """Batched, padded sweep = evaluate_designs, and the convention tap = a thesis run."""
-    from fowt_mdo.evaluate import evaluate_designs
+    from fowt_mdo.study.evaluate import evaluate_designs
 
     _, folder, summary = tlp_sweep
     run = read_run(folder / "record.h5")
@@ -139,7 +139,7 @@ def test_sweep_equals_evaluate_under_both_conventions(tlp_sweep):
 
 
 def test_sweep_and_nsga2_records_share_one_format(tlp_sweep, tmp_path):
-    from fowt_mdo.thesis_study import run_nsga
+    from fowt_mdo.study.campaign import run_nsga
 
     study, folder, _ = tlp_sweep
     run_nsga(study.replace(pop_size=4, generations=1), tmp_path)
@@ -183,9 +183,9 @@ def _md_table(report, heading):
 
 
 def test_thesis_study_tiny(tmp_path):
-    from fowt_mdo.report import report_table
-    from fowt_mdo.sweep import LEVELS
-    from fowt_mdo.thesis_study import ThesisStudy, run_study
+    from fowt_mdo.study.campaign import ThesisStudy, run_study
+    from fowt_mdo.study.grid import LEVELS
+    from fowt_mdo.study.report import report_table
 
     plan = ThesisStudy(pop_size=4, generations=2, workers=1, radii=(10.0,), n_volumes=2,
                        cases=(("slack", 200.0, 6.0), ("slack", 60.0, 6.0)))

@@ -5,7 +5,7 @@ runs, in one line that starts with the field's name (``field: what is wrong``), 
 import pytest
 
 from fowt_mdo import cli
-from fowt_mdo.study import Study
+from fowt_mdo.study.spec import Study
 
 BASE = {"name": "v", "mooring": "tlp", "water_depth": 200.0, "hs": 6.0,
         "line_tension_t": (100.0, 1400.0)}
@@ -53,7 +53,7 @@ def test_each_bad_field_is_one_line_naming_it(field, change):
 def _script(folder, change):
     spec = ", ".join(f"{k}={v!r}" for k, v in {**BASE, **change}.items())
     path = folder / "bad_problem.py"
-    path.write_text("from fowt_mdo.study import Study\n"
+    path.write_text("from fowt_mdo.study.spec import Study\n"
                     f"nan, inf = float('nan'), float('inf')\nstudy = Study({spec})\n")
     return path
 

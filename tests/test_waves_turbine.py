@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from fowt_mdo import turbine, waves
 from fowt_mdo.constants import G
+from fowt_mdo.physics import turbine, waves
 
 W = np.linspace(0.02, 8.0, 40000)
 

@@ -20,7 +20,7 @@ import sys
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo.driver import NSGA2Driver
+from fowt_mdo.optimise.nsga2 import NSGA2Driver
 from fowt_mdo.recorders import HDF5Recorder, load_checkpoint
 
 SPEC = {"pop_size": 12, "generations": 6, "seed": 5}

@@ -1,0 +1,216 @@
+"""MPI scale-out of :class:`fowt_mdo.optimise.nsga2.NSGA2Driver`: each population over N ranks.
+
+``mpirun -n N run_problem problems/X.py`` starts N copies of the same run. Each rank sets
+its own model up on ``MPI.COMM_SELF`` (:func:`model_comm`; OpenMDAO does not distribute the
+model itself) with ``ceil(pop_size / N)`` designs per model run. Rank 0 alone runs pymoo's
+ask/tell, holds the run-folder lock, records, commits the HDF5 record and prints; ranks
+1..N-1 only evaluate:
+
+1. rank 0 cuts the population's rows into N consecutive parts (``numpy.array_split``) and
+   sends part r to rank r,
+2. every rank runs its part through its model, batched, with the driver's usual handling
+   of failing designs (:meth:`NSGA2Driver.evaluate_rows`), without recording,
+3. rank 0 gathers the runs, hands them to its recorders in case order
+   (:func:`record_run`) and tells pymoo.
+
+A design's figures do not depend on which designs share its batch, so the populations, the
+record and the Pareto set are those of the single-process run with the same seed, bit for
+bit. Without mpi4py, outside ``mpirun`` or with one rank, nothing here is used (OpenMDAO's
+:data:`openmdao.utils.mpi.MPI` is ``None``).
+
+Idle ranks wait by probing every 0.2 ms instead of spinning in a blocking receive, so that
+a rank waiting for the others leaves its core to them (and to other users of a shared
+machine). Rank 0 stops the workers when its driver's run ends, and at exit in any case
+(a rank 0 that refuses to run, e.g. on a locked folder, does not leave them waiting).
+"""
+
+from __future__ import annotations
+
+import atexit
+import logging
+import time
+
+import numpy as np
+
+logger = logging.getLogger(__name__)
+
+_TASK, _RESULT = 7101, 7102  # message tags
+_POLL_SECONDS = 2e-4
+_RANKS = None
+
+
+def world():
+    """``MPI.COMM_WORLD`` when running under ``mpirun`` with more than one rank, else None."""
+    from openmdao.utils.mpi import MPI
+
+    if MPI is None or MPI.COMM_WORLD.size < 2:
+        return None
+    return MPI.COMM_WORLD
+
+
+def world_size() -> int:
+    """Number of MPI ranks the populations are spread over (1 without MPI)."""
+    comm = world()
+    return 1 if comm is None else comm.size
+
+
+def model_comm():
+    """Communicator of this process's copy of the model.
+
+    ``MPI.COMM_SELF`` under ``mpirun`` (each rank runs its own model; OpenMDAO never
+    distributes it), else OpenMDAO's serial ``FakeComm``: with ``comm=None`` OpenMDAO
+    would import mpi4py, hence initialise MPI, in every process where it is installed.
+    """
+    from openmdao.utils.mpi import MPI, FakeComm
+
+    return FakeComm() if world() is None else MPI.COMM_SELF
+
+
+def is_worker() -> bool:
+    """True on ranks 1..N-1 of an MPI run (they evaluate, never record or write)."""
+    comm = world()
+    return comm is not None and comm.rank > 0
+
+
+class Ranks:
+    """Rank 0's side of an MPI run: spread populations, collect the runs.
+
+    Parameters
+    ----------
+    comm : mpi4py.MPI.Comm
+        ``COMM_WORLD``; this process is its rank 0.
+    """
+
+    def __init__(self, comm):
+        self.comm = comm
+        self.active = True
+        atexit.register(self.release)
+
+    def evaluate(self, driver, x, ids) -> list:
+        """Evaluate the rows ``x`` (case numbers ``ids``) over all ranks.
+
+        Parameters
+        ----------
+        driver : fowt_mdo.optimise.nsga2.NSGA2Driver
+            Rank 0's driver (it evaluates the first part itself).
+        x : numpy.ndarray
+            ``(n, n_var)`` design vectors.
+        ids : numpy.ndarray
+            Their case numbers.
+
+        Returns
+        -------
+        list of fowt_mdo.optimise.base.ModelRun
+            Every rank's runs, in case order.
+        """
+        comm = self.comm
+        parts = np.array_split(np.arange(len(x)), comm.size)
+        generation = driver.case_context.generation
+        for rank in range(1, comm.size):
+            comm.send((x[parts[rank]], ids[parts[rank]], generation), dest=rank, tag=_TASK)
+        runs = driver.evaluate_rows(x[parts[0]], ids[parts[0]], record=False) \
+            if len(parts[0]) else []
+        for rank in range(1, comm.size):
+            status, payload, cpu = _receive(comm, rank, _RESULT)
+            if status != "ok":
+                raise RuntimeError(f"MPI rank {rank} failed: {payload}")
+            runs.extend(payload)
+            if len(parts[rank]):
+                logger.debug("generation %d: rank %d evaluated cases %d-%d in %.3f s CPU",
+                             generation, rank, ids[parts[rank][0]], ids[parts[rank][-1]], cpu)
+        return runs
+
+    def release(self) -> None:
+        """Tell the workers to stop (once; later populations are evaluated on rank 0)."""
+        if self.active:
+            self.active = False
+            for rank in range(1, self.comm.size):
+                self.comm.send(None, dest=rank, tag=_TASK)
+
+
+def ranks_for(driver):
+    """Rank 0's :class:`Ranks` of this process under MPI, else None.
+
+    Parameters
+    ----------
+    driver : fowt_mdo.optimise.nsga2.NSGA2Driver
+        The driver about to run (its problem must live on ``MPI.COMM_SELF``).
+
+    Returns
+    -------
+    Ranks or None
+    """
+    global _RANKS
+    comm = world()
+    if comm is None or comm.rank != 0:
+        return None
+    if driver._problem().comm.size > 1:
+        raise RuntimeError(f"{driver.msginfo}: under mpirun NSGA2Driver spreads the populations "
+                           "over the ranks itself; set the problem up on MPI.COMM_SELF "
+                           "(Study.build does)")
+    if _RANKS is None:
+        _RANKS = Ranks(comm)
+    return _RANKS
+
+
+def serve(driver) -> None:
+    """Worker rank: evaluate rank 0's designs until it says stop.
+
+    Parameters
+    ----------
+    driver : fowt_mdo.optimise.nsga2.NSGA2Driver
+        This rank's driver, its layout made (:meth:`NSGA2Driver.run` calls this).
+    """
+    comm = world()
+    logger.debug("rank %d of %d: serving evaluations", comm.rank, comm.size)
+    while True:
+        task = _receive(comm, 0, _TASK)
+        if task is None:
+            return
+        x, ids, generation = task
+        driver.case_context.generation = generation
+        cpu = time.process_time()
+        try:
+            reply = ["ok", driver.evaluate_rows(x, ids, record=False) if len(x) else []]
+        except Exception as err:  # noqa: BLE001 -- reported by rank 0, which stops the run
+            logger.debug("evaluation failed on rank %d", comm.rank, exc_info=True)
+            reply = ["error", f"{type(err).__name__}: {err}".splitlines()[0]]
+        comm.send((*reply, time.process_time() - cpu), dest=0, tag=_RESULT)
+
+
+def record_run(driver, run) -> None:
+    """Hand a model run made on another rank to ``driver``'s recorders.
+
+    The recorders see what they would have seen had the run been made on this rank: the
+    driver's variables by source name, and the driver's ``case_context`` of the run.
+
+    Parameters
+    ----------
+    driver : fowt_mdo.optimise.nsga2.NSGA2Driver
+    run : fowt_mdo.optimise.base.ModelRun
+    """
+    ctx = driver.case_context
+    ctx.case_ids, ctx.error, ctx.eval_seconds = run.ids, run.error, run.seconds
+    output = {driver._designvars[name]["source"]: val.ravel()
+              for name, val in run.desvars.items()}
+    if run.responses is not None:
+        for key, metas in (("f", driver._objs), ("c", driver._cons)):
+            for name, val in run.responses[key].items():
+                output[metas[name]["source"]] = val.ravel()
+    name = driver._get_name()
+    meta = driver._get_recorder_metadata(name)
+    meta.update(success=0 if run.error else 1, msg=run.error)
+    driver._recording_iter.push((name, driver.iter_count))
+    try:
+        driver._rec_mgr.record_iteration(driver, {"input": {}, "output": output,
+                                                  "residual": {}}, meta)
+    finally:
+        driver._recording_iter.pop()
+    driver.iter_count += 1
+
+
+def _receive(comm, source, tag):
+    """``comm.recv`` that sleeps between probes instead of spinning a core."""
+    while not comm.iprobe(source=source, tag=tag):
+        time.sleep(_POLL_SECONDS)
+    return comm.recv(source=source, tag=tag)

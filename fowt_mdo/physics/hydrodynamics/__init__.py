@@ -1,0 +1,169 @@
+"""Hydrodynamic coefficients of the truncated vertical cylinder.
+
+One interface, two backends:
+
+- ``"analytic"`` (default): matched eigenfunction expansions in finite depth
+  (:mod:`fowt_mdo.physics.hydrodynamics.analytic`), fast enough for every optimiser evaluation;
+- ``"bem"``: Capytaine on an axisymmetric mesh with an interior lid, cached in HDF5 by
+  geometry, depth, frequency grid and mesh (:mod:`fowt_mdo.physics.hydrodynamics.bem`), the
+  independent reference.
+
+Conventions (both backends): z up, still water line z = 0, seabed z = -depth, hull from
+z = -draft to the free surface; coefficients about the centre of the waterplane; dofs
+ordered surge, sway, heave, roll, pitch, yaw; unit-amplitude incident waves travelling
+toward +x; complex amplitudes with time dependence ``exp(+i omega t)`` as ``Re[X e^{i w t}]``
+and phase relative to the incident crest at x = 0, so the heave exciting force tends to
+``+rho g pi r^2`` as omega -> 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fowt_mdo.constants import MAX_HULL_RADIUS, MAX_WATER_DEPTH, RHO_WATER, G
+
+BACKENDS = ("analytic", "bem")
+
+
+@dataclass(frozen=True)
+class HydroCoefficients:
+    """Frequency-domain coefficients of one hull.
+
+    Attributes
+    ----------
+    omega : (n_w,) wave frequencies [rad/s]
+    added_mass : (n_w, 6, 6) [kg, kg m, kg m^2]
+    radiation_damping : (n_w, 6, 6) [N s/m, N s, N m s]
+    excitation_force : (n_w, 6) complex, per unit wave amplitude [N/m, N m/m]
+    """
+
+    omega: np.ndarray
+    added_mass: np.ndarray
+    radiation_damping: np.ndarray
+    excitation_force: np.ndarray
+
+
+def check_hull(*, radius, draft, depth, omega) -> np.ndarray:
+    """Validate a hull and a frequency grid; return omega as a 1-D float array.
+
+    Raises
+    ------
+    ValueError
+        naming the offending argument (non-positive, NaN, draft >= depth, omega <= 0).
+    """
+    for name, value in (("radius", radius), ("draft", draft), ("depth", depth)):
+        v = np.asarray(value, dtype=float)
+        if v.ndim != 0:
+            raise ValueError(f"{name} must be a scalar, got shape {v.shape}")
+        if not np.isfinite(v):
+            raise ValueError(f"{name} must be finite, got {value}")
+        if v <= 0.0:
+            raise ValueError(f"{name} must be positive, got {value}")
+    if float(depth) > MAX_WATER_DEPTH:
+        raise ValueError(f"depth {float(depth):g} m beyond the model's range "
+                         f"(at most {MAX_WATER_DEPTH:g} m)")
+    if float(radius) > MAX_HULL_RADIUS:
+        raise ValueError(f"radius {float(radius):g} m beyond the model's range "
+                         f"(at most {MAX_HULL_RADIUS:g} m)")
+    if float(draft) >= float(depth):
+        raise ValueError(f"draft {float(draft):g} m must be less than depth {float(depth):g} m")
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    if w.ndim != 1 or w.size == 0:
+        raise ValueError("omega must be a non-empty 1-D array of frequencies")
+    if not np.all(np.isfinite(w)):
+        raise ValueError("omega must be finite (NaN or infinity found)")
+    if np.any(w <= 0.0):
+        raise ValueError(f"omega must be positive, got min {w.min():g} rad/s")
+    return w
+
+
+def cylinder_coefficients(radius, draft, depth, omega, *, backend="analytic", rho=RHO_WATER,
+                          g=G, **backend_options) -> HydroCoefficients:
+    """Added mass, radiation damping and exciting force of a truncated vertical cylinder.
+
+    Parameters
+    ----------
+    radius, draft, depth : float
+        hull radius, draft below the still water line, and water depth [m].
+    omega : array_like
+        wave frequencies [rad/s], all positive.
+    backend : {"analytic", "bem"}
+    rho, g : float
+        water density [kg/m^3] and gravity [m/s^2].
+    **backend_options
+        passed to the backend (e.g. number of modes, mesh resolution, cache file).
+    """
+    w = check_hull(radius=radius, draft=draft, depth=depth, omega=omega)
+    if backend == "analytic":
+        from fowt_mdo.physics.hydrodynamics import analytic
+
+        a, b, x = analytic.solve(float(radius), float(draft), float(depth), w, rho=rho, g=g,
+                                 **backend_options)
+    elif backend == "bem":
+        from fowt_mdo.physics.hydrodynamics import bem
+
+        a, b, x = bem.solve(float(radius), float(draft), float(depth), w, rho=rho, g=g,
+                            **backend_options)
+    else:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    return HydroCoefficients(omega=w, added_mass=a, radiation_damping=b, excitation_force=x)
+
+
+def batch_coefficients(radius, draft, depth, omega, *, backend="analytic", rho=RHO_WATER, g=G,
+                       **backend_options):
+    """Coefficients for a batch of hulls: arrays of shape (n, n_w, 6, 6), (n, n_w, 6, 6), (n, n_w, 6).
+
+    Identical hulls (same radius, draft and depth, as in a sweep over pretensions) are solved
+    once. Hulls that fail validation are returned as NaN (the caller reports them as
+    infeasible). The analytic backend solves all valid hulls together
+    (:func:`fowt_mdo.physics.hydrodynamics.analytic_batch.solve_batch`, the same numbers as
+    :func:`cylinder_coefficients` to its rounding noise); the others hull by hull.
+    """
+    r = np.atleast_1d(np.asarray(radius, float))
+    d = np.atleast_1d(np.asarray(draft, float))
+    h = np.atleast_1d(np.asarray(depth, float))
+    r, d, h = (np.ravel(v) for v in np.broadcast_arrays(r, d, h))
+    w = np.asarray(omega, float)
+    hulls, inverse = np.unique(np.stack([r, d, h], axis=1), axis=0, return_inverse=True)
+    m, nw = len(hulls), w.size
+    a = np.full((m, nw, 6, 6), np.nan)
+    b = np.full((m, nw, 6, 6), np.nan)
+    x = np.full((m, nw, 6), np.nan + 0j)
+    if backend == "analytic":
+        _batch_analytic(hulls, w, (a, b, x), rho=rho, g=g, **backend_options)
+    else:
+        for i, (ri, di, hi) in enumerate(hulls):
+            try:
+                c = cylinder_coefficients(ri, di, hi, w, backend=backend, rho=rho, g=g,
+                                          **backend_options)
+            except ValueError:
+                continue
+            a[i], b[i], x[i] = c.added_mass, c.radiation_damping, c.excitation_force
+    inverse = np.ravel(inverse)
+    return a[inverse], b[inverse], x[inverse]
+
+
+def _batch_analytic(hulls, omega, out, *, rho, g, **options):
+    """Fill ``out = (A, B, X)`` for the hulls (rows radius, draft, depth) that pass
+    :func:`check_hull`, in one batched solve; the others, or all on bad options, stay NaN."""
+    from fowt_mdo.physics.hydrodynamics import analytic_batch
+
+    valid, w = [], None
+    for i, (ri, di, hi) in enumerate(hulls):
+        try:
+            w = check_hull(radius=ri, draft=di, depth=hi, omega=omega)
+        except ValueError:
+            continue
+        valid.append(i)
+    if not valid:
+        return
+    good = hulls[valid]
+    try:
+        result = analytic_batch.solve_batch(good[:, 0], good[:, 1], good[:, 2], w, rho=rho, g=g,
+                                            **options)
+    except ValueError:        # bad truncation options: every hull fails, as one by one
+        return
+    for array, values in zip(out, result):
+        array[valid] = values

@@ -1,0 +1,458 @@
+"""Mooring block: the eight-line system on the rigid hull (adapter over MoorPy).
+
+Layout ([T] section 2): four groups of ``LINES_PER_GROUP = 2`` coincident identical lines at
+azimuths ``GROUP_AZIMUTHS_DEG = (180, 0, 90, 270)`` (180 = windward/upwind; wind and waves
+along +x). Body frame: origin at the centre of the waterplane, z up. Fairlead of the group at
+azimuth ``a`` on the keel rim, ``(r cos a, r sin a, -d)``; anchor on the seabed ``z = -h`` on
+the same azimuth at horizontal radius ``r + (h - d)/tan(theta)``, with ``theta`` the angle
+between the free surface and the straight chord fairlead-anchor (the TLP's anchor is
+exactly below its fairlead). Line properties per kind: ``fowt_mdo.physics.mooring.lines``.
+
+Offsets ``xi = (x, y, z, roll, pitch, yaw)`` are those of the body reference point [m, rad];
+the rotation is MoorPy's ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (``moorpy.helpers.
+rotationMatrix``), so that a positive pitch moves the tower top toward +x. A fairlead at
+body position ``p`` sits at ``x_i = xi_t + R p`` and, with ``s_i = R p``, the mooring force
+and moment about the displaced reference point (global axes) are::
+
+    F = sum_i n f_i,    M = sum_i n s_i x f_i,     n = LINES_PER_GROUP.
+
+Stiffness ``K = -d(F, M)/d xi`` (exact Jacobian in the Euler angles): with the line
+stiffness ``K_i = -df_i/dx_i`` (the analytic catenary stiffness of the line solver),
+``J_i = [I, -[s_i x] E(angles)]`` the fairlead's 3x6 motion Jacobian and ``E`` the map from
+Euler-angle rates to angular velocity::
+
+    K[:3] = sum n K_i J_i,   K[3:] = sum n ([s_i x] K_i J_i),   K[3:, 3:] -= sum n [f_i x][s_i x] E
+
+which is MoorPy's ``Body.getStiffnessA`` (small rotations about global axes) times
+``blockdiag(I, E)``; at zero rotation ``E = I``. The rotational block is not symmetric away
+from zero offset (the ``[f x][s x]`` term), as it should not be. Tension sensitivity of a
+line, ``dT_i/d xi = -(f_i^T K_i J_i)/T_i``.
+
+Only four distinct lines exist, so each group's catenary is solved once and counted
+``LINES_PER_GROUP`` times; ``zero_offset`` solves a single line (the four groups are
+identical there by symmetry). Both functions work on the whole batch of designs at once:
+the lines of all designs (``4 n`` in ``at_offset``, ``n`` in ``zero_offset``) go to
+``fowt_mdo.physics.mooring.batch`` in one call and the sums above are einsums over the design
+axis. Invalid designs are left out of the line solve and get the finite fallbacks.
+
+Line solvers
+------------
+``line_solver="numpy"`` (``DEFAULT_LINE_SOLVER``) solves the lines with the vectorised
+catenary ``fowt_mdo.physics.mooring.catenary`` (one call for all lines; the length for the pretension by
+a vectorised Newton iteration, ``fowt_mdo.physics.mooring.batch``); ``"moorpy"`` with MoorPy's
+``Catenary.catenary`` line by line (``fowt_mdo.physics.mooring.lines``). Same assembly, same
+reasons; on 200 random designs per kind at zero and random offsets (up to 10 m, 0.02 rad)
+they agree to 1.4e-8 of the largest entry of force, stiffness, tensions and dT/dxi
+(moments divided by the hull radius), lengths to 7e-11 and ``f3`` to 1.2e-9, MoorPy's
+own tolerance (1e-8 m on the catenary, 1e-9 on ``ln T`` of the length iteration).
+
+Time per design [ms], median of 31 calls (n = 1) or of 5 (numpy) / 1 (MoorPy) (n = 1000),
+random designs of ``tests/test_mooring.py`` at offsets up to 3 m / 0.006 rad, on a 2-core
+machine shared with other jobs (n = 1 figures vary by up to 2-3x between runs). "loop":
+the previous code, a Python loop over designs calling MoorPy per line::
+
+                   zero_offset                   at_offset
+    kind   n      loop   moorpy   numpy       loop   moorpy   numpy
+    tlp    1      0.12   0.24     0.29        6.3    6.3      1.5
+    tlp    1000   0.063  0.014    0.0010      4.8    3.9      0.032
+    slack  1      0.86   1.0      1.6         7.5    7.6      1.8
+    slack  1000   1.7    1.6      0.024       5.6    4.0      0.024
+    taut   1      0.75   0.88     2.1         2.3    2.3      1.4
+    taut   1000   1.1    1.0      0.0092      3.5    2.9      0.022
+
+Hence the numpy default: in batches (the model's case) ``at_offset`` is 150-230 and
+``zero_offset`` 60-120 times faster per design, and a single ``at_offset`` 1.5-4 times.
+Only a single-design ``zero_offset`` is slower (by about 1 ms, the fixed cost of 2-4
+numpy catenary calls; once per batch). In ``evaluate_designs`` (200 random designs per
+kind, 80 frequencies, profiled) the mooring went from 57-77 % of the run time to 2.5-4 %.
+
+References
+----------
+[T]  C. Tracy, *Parametric Design of Floating Wind Turbines*, S.M. thesis, MIT, 2007,
+     sections 2.3.1 (F3), 2.3.6 (statics, mooring stiffness) and 2.3.7 (tension sensitivity).
+[MP] M. Hall et al., MoorPy 1.3 (NREL): ``Body.getStiffnessA``, ``System.solveEquilibrium``.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from moorpy import Body, System
+
+from fowt_mdo.constants import (
+    GROUP_AZIMUTHS_DEG,
+    LEEWARD_GROUP,
+    LINES_PER_GROUP,
+    N_LINES,
+    RHO_WATER,
+    TONNE,
+    WINDWARD_GROUP,
+    G,
+)
+from fowt_mdo.physics.mooring.batch import (
+    LINE_SOLVERS,
+    check_line_solver,
+    lengths_for_pretension,
+    solve_lines,
+)
+from fowt_mdo.physics.mooring.lines import line_type, quiet_moorpy
+
+__all__ = ["LINE_SOLVERS", "DEFAULT_LINE_SOLVER", "line_type", "zero_offset", "at_offset",
+           "build_system", "static_equilibrium_reference"]
+
+logger = logging.getLogger(__name__)
+
+#: line angle of a TLP [deg]: vertical tendons by definition
+TLP_ANGLE_DEG = 90.0
+#: regularising stiffness returned for an invalid design (flagged not ok), so that a
+#: downstream linear solve stays finite [N/m, N/m, N/m, N m/rad, N m/rad, N m/rad]
+FALLBACK_STIFFNESS = np.array([1.0e4, 1.0e4, 1.0e6, 1.0e8, 1.0e8, 1.0e8])
+#: position tolerance of MoorPy's equilibrium solver in the reference solution [m]
+REFERENCE_TOL = 1.0e-7
+#: engine of the line solves of zero_offset and at_offset (one of LINE_SOLVERS): the
+#: vectorised catenary, 60-230x faster than MoorPy per design in batches of 1000 and
+#: 1.5-4x for one at_offset (module docstring, "Line solvers")
+DEFAULT_LINE_SOLVER = "numpy"
+
+_AZ = np.radians(np.asarray(GROUP_AZIMUTHS_DEG))
+
+
+def _batch(n_rows=1, **arrays):
+    """Broadcast scalar-or-(n,) inputs (and ``n_rows`` rows of a matrix input) to shape (n,)."""
+    flat = [np.ravel(np.asarray(a, float)) for a in arrays.values()]
+    n = np.broadcast_shapes(*(a.shape for a in flat), (n_rows,))
+    return dict(zip(arrays, (np.broadcast_to(a, n) for a in flat)))
+
+
+def _design_problems(kind, radius, draft, depth, angle_deg) -> list[list[str]]:
+    """Per design, the reasons why its mooring geometry is impossible (empty when fine)."""
+    finite = np.isfinite(radius) & np.isfinite(draft) & np.isfinite(depth) & np.isfinite(angle_deg)
+    if kind == "tlp":
+        angle_msg, bad_angle = "a TLP has vertical tendons: line angle must be 90 deg, got {a:g}", (
+            angle_deg != TLP_ANGLE_DEG)
+    else:
+        angle_msg, bad_angle = "line angle {a:g} deg outside (0, 90]", ~((angle_deg > 0.0)
+                                                                          & (angle_deg <= 90.0))
+    checks = (
+        (~finite, "non-finite mooring input"),
+        (finite & ((radius <= 0.0) | (draft <= 0.0)),
+         "radius {r:g} m and draft {d:g} m must be positive"),
+        (finite & (draft >= depth), "draft {d:.1f} m exceeds water depth {h:.1f} m"),
+        (finite & bad_angle, angle_msg),
+    )
+    problems = [[] for _ in range(np.size(radius))]
+    for mask, msg in checks:
+        for i in np.flatnonzero(mask):
+            problems[i].append(msg.format(r=radius[i], d=draft[i], h=depth[i], a=angle_deg[i]))
+    return problems
+
+
+def _anchor_radius(kind, radius, draft, depth, angle_deg) -> np.ndarray:
+    """Horizontal radius of the anchors [m]: ``r + (h - d)/tan(theta)``; ``r`` for a TLP."""
+    radius, angle_deg = np.asarray(radius, float), np.asarray(angle_deg, float)
+    vertical = np.full(radius.shape, True) if kind == "tlp" else angle_deg == 90.0
+    tan = np.tan(np.radians(np.where(vertical, 45.0, angle_deg)))
+    return np.where(vertical, radius, radius + (depth - draft) / tan)
+
+
+def _layout(radius, draft, depth, anchor_radius):
+    """Fairleads in the body frame and anchors in the global frame, both (..., 4, 3) [m]."""
+    c, s = np.cos(_AZ), np.sin(_AZ)
+    r, ra = np.asarray(radius, float)[..., None], np.asarray(anchor_radius, float)[..., None]
+    fair, anchor = np.empty(r.shape[:-1] + (len(_AZ), 3)), np.empty(r.shape[:-1] + (len(_AZ), 3))
+    fair[..., 0], fair[..., 1], fair[..., 2] = r * c, r * s, -np.asarray(draft, float)[..., None]
+    anchor[..., 0], anchor[..., 1] = ra * c, ra * s
+    anchor[..., 2] = -np.asarray(depth, float)[..., None]
+    return fair, anchor
+
+
+def zero_offset(kind: str, *, radius, draft, depth, pretension, angle_deg,
+                line_solver: str = DEFAULT_LINE_SOLVER) -> dict:
+    """Line length and vertical mooring force on the hull at zero offset ([T] 2.3.1, F3).
+
+    Parameters
+    ----------
+    kind : {'tlp', 'slack', 'taut'}
+    radius, draft, depth : (n,) or scalar [m]
+    pretension : (n,) or scalar
+        Fairlead tension per line at zero offset [N].
+    angle_deg : (n,) or scalar
+        Line (chord) angle to the free surface [deg]; must be 90 for 'tlp'.
+    line_solver : {'numpy', 'moorpy'}
+        Engine of the line solves (module docstring); default ``DEFAULT_LINE_SOLVER``.
+
+    Returns
+    -------
+    dict
+        ``line_length`` (n,) unstretched length [m] with fairlead tension ``pretension``;
+        ``anchor_radius`` (n,) [m]; ``f3`` (n,) total downward vertical mooring force of the
+        eight lines, ``8 V_F`` [N] (> 0); ``ok`` (n,) bool; ``reason`` list of str ('' when
+        ok). Impossible designs get ``ok = False``, a reason and the finite fallbacks
+        ``f3 = 8 T_0 sin(theta)``, ``L = chord/(1 + T_0/EA)`` (``L = (h - d)/sin(theta)``
+        where the geometry itself is impossible).
+    """
+    lt = line_type(kind)
+    check_line_solver(line_solver)
+    b = _batch(radius=radius, draft=draft, depth=depth, pretension=pretension,
+               angle_deg=angle_deg)
+    r, d, h, t0, ang = (b[key] for key in ("radius", "draft", "depth", "pretension", "angle_deg"))
+    problems = _design_problems(kind, r, d, h, ang)
+    for i in np.flatnonzero(~(np.isfinite(t0) & (t0 > 0.0))):
+        problems[i].append(f"pretension {t0[i] / G / TONNE:g} t must be positive")
+    reason = ["; ".join(p) for p in problems]
+    # fallbacks of impossible geometry: L = (h - d)/sin(theta), f3 = 8 T_0 sin(theta)
+    sin_a = np.where(np.isfinite(ang), np.sin(np.radians(np.clip(ang, 1.0, 90.0))), 1.0)
+    zf = np.where(np.isfinite(h - d) & (h > d), h - d, 1.0)
+    out = {"line_length": zf / sin_a, "anchor_radius": np.where(np.isfinite(r), r, 0.0),
+           "f3": N_LINES * np.where(np.isfinite(t0), np.maximum(t0, 0.0), 0.0) * sin_a}
+    good = np.flatnonzero([not p for p in problems])
+    if good.size:
+        r_anchor = _anchor_radius(kind, r[good], d[good], h[good], ang[good])
+        length, v_fair, why = lengths_for_pretension(r_anchor - r[good], zf[good], t0[good],
+                                                     lt, line_solver)
+        failed = np.array([bool(s) for s in why])
+        out["line_length"][good], out["anchor_radius"][good] = length, r_anchor
+        out["f3"][good] = N_LINES * np.where(failed, t0[good] * sin_a[good], v_fair)
+        for i, s in zip(good, why):
+            reason[i] = s
+    return {**out, "ok": np.array([not s for s in reason], bool), "reason": reason}
+
+
+def _skew(v):
+    """Cross-product matrices ``[v x]``, (..., 3) -> (..., 3, 3)."""
+    v = np.asarray(v, float)
+    out = np.zeros(v.shape + (3,))
+    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
+    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
+    return out
+
+
+def _rotation_matrix(roll, pitch, yaw):
+    """``R = Rz(yaw) Ry(pitch) Rx(roll)`` (``moorpy.helpers.rotationMatrix``), (..., 3, 3)."""
+    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    out = np.empty(np.shape(cr * cp * cy) + (3, 3))
+    out[..., 0, 0], out[..., 0, 1], out[..., 0, 2] = cy * cp, cy * sp * sr - cr * sy, sy * sr + cy * cr * sp
+    out[..., 1, 0], out[..., 1, 1], out[..., 1, 2] = cp * sy, cy * cr + sy * sp * sr, cr * sy * sp - cy * sr
+    out[..., 2, 0], out[..., 2, 1], out[..., 2, 2] = -sp, cp * sr, cp * cr
+    return out
+
+
+def _euler_rate_matrix(roll, pitch, yaw):
+    """``E``: angular velocity (global) = E @ d(roll, pitch, yaw)/dt for Rz(yaw)Ry(pitch)Rx(roll).
+
+    Broadcasts: scalars give (3, 3), (n,) angles (n, 3, 3); ``roll`` does not enter.
+    """
+    cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+    out = np.zeros(np.shape(cy * cp * np.asarray(roll, float)) + (3, 3))
+    out[..., 0, 0], out[..., 0, 1] = cy * cp, -sy
+    out[..., 1, 0], out[..., 1, 1] = sy * cp, cy
+    out[..., 2, 0], out[..., 2, 2] = -sp, 1.0
+    return out
+
+
+def at_offset(kind: str, *, radius, draft, depth, angle_deg, line_length, offset,
+              line_solver: str = DEFAULT_LINE_SOLVER) -> dict:
+    """Mooring force, stiffness and line tensions at a body offset ([T] 2.3.6-2.3.7).
+
+    Parameters
+    ----------
+    kind : {'tlp', 'slack', 'taut'}
+    radius, draft, depth, angle_deg, line_length : (n,) or scalar [m, deg]
+    offset : (n, 6) or (6,)
+        ``(x, y, z, roll, pitch, yaw)`` of the body reference point [m, rad].
+    line_solver : {'numpy', 'moorpy'}
+        Engine of the line solves (module docstring); default ``DEFAULT_LINE_SOLVER``.
+
+    Returns
+    -------
+    dict
+        ``force`` (n, 6) mooring force and moment about the displaced reference point,
+        global axes [N, N m]; ``stiffness`` (n, 6, 6) ``-dF/d offset`` at the offset
+        (analytic, module docstring); ``tension`` (n, 2) fairlead tension of one windward
+        and one leeward line [N]; ``tension_sensitivity`` (n, 2, 6) ``dT/d offset``;
+        ``group_tension`` (n, 4) per group in ``GROUP_AZIMUTHS_DEG`` order [N]; ``ok``
+        (n,) bool; ``reason`` list of str. Never raises; failures are flagged with finite
+        numbers.
+    """
+    lt = line_type(kind)
+    check_line_solver(line_solver)
+    xi = np.asarray(offset, float).reshape(-1, 6)
+    b = _batch(xi.shape[0], radius=radius, draft=draft, depth=depth, angle_deg=angle_deg,
+               line_length=line_length)
+    n = b["radius"].size
+    xi = np.broadcast_to(xi, (n, 6))
+    problems = _design_problems(kind, b["radius"], b["draft"], b["depth"], b["angle_deg"])
+    length = b["line_length"]
+    for i in np.flatnonzero(~(np.isfinite(length) & (length > 0.0))):
+        problems[i].append(f"line length {length[i]:g} m must be positive")
+    for i in np.flatnonzero(~np.isfinite(xi).all(axis=1)):
+        problems[i].append("non-finite offset")
+    # finite stand-in for an impossible design: zero force, regularising stiffness
+    out = {"force": np.zeros((n, 6)), "stiffness": np.zeros((n, 6, 6)) + np.diag(FALLBACK_STIFFNESS),
+           "group_tension": np.zeros((n, 4)), "group_sensitivity": np.zeros((n, 4, 6))}
+    reason = ["; ".join(p) for p in problems]
+    good = np.flatnonzero([not p for p in problems])
+    if good.size:
+        res, why = _offset_lines(kind, lt, xi[good], {key: val[good] for key, val in b.items()},
+                                 line_solver)
+        for key, val in res.items():
+            out[key][good] = val
+        for i, s in zip(good, why):
+            reason[i] = s
+    pair = [WINDWARD_GROUP, LEEWARD_GROUP]
+    return {"force": out["force"], "stiffness": out["stiffness"],
+            "tension": out["group_tension"][:, pair],
+            "tension_sensitivity": out["group_sensitivity"][:, pair],
+            "group_tension": out["group_tension"], "ok": np.array([not s for s in reason], bool),
+            "reason": reason}
+
+
+def _offset_lines(kind, lt, xi, geo, line_solver):
+    """All four groups of ``m`` valid designs at offsets ``xi`` (m, 6), in one line solve.
+
+    Returns the arrays of :func:`at_offset` for these designs (``group_sensitivity``
+    (m, 4, 6) in place of the windward/leeward pair) and a reason per design.
+    """
+    fair, anchor = _layout(geo["radius"], geo["draft"], geo["depth"],
+                           _anchor_radius(kind, geo["radius"], geo["draft"], geo["depth"],
+                                          geo["angle_deg"]))
+    rot = _rotation_matrix(xi[:, 3], xi[:, 4], xi[:, 5])
+    arm = np.einsum("nij,ngj->ngi", rot, fair)
+    fairlead = xi[:, None, :3] + arm
+    m, n_groups = arm.shape[:2]
+    lines = solve_lines(fairlead.reshape(-1, 3), anchor.reshape(-1, 3),
+                        np.repeat(geo["line_length"], n_groups), lt, line_solver)
+    force, stiff, sens = _assemble(arm, lines.force.reshape(m, n_groups, 3),
+                                   lines.stiffness.reshape(m, n_groups, 3, 3),
+                                   lines.tension.reshape(m, n_groups),
+                                   _euler_rate_matrix(xi[:, 3], xi[:, 4], xi[:, 5]))
+    below = fairlead[..., 2] <= -geo["depth"][:, None]
+    error = lines.error.reshape(m, n_groups)
+    failed = error != ""
+    slack = ~failed & (lines.taut_excess.reshape(m, n_groups) <= 0.0) & (kind == "tlp")
+    why = [""] * m
+    for i in np.flatnonzero((below | failed | slack).any(axis=1)):
+        msgs = []
+        for g, az in enumerate(GROUP_AZIMUTHS_DEG):
+            if below[i, g]:
+                msgs.append(f"fairlead of the {az:.0f} deg group at or below the seabed")
+            if failed[i, g]:
+                msgs.append(f"{error[i, g]} for the {az:.0f} deg group")
+            elif slack[i, g]:
+                msgs.append(f"tendon of the {az:.0f} deg group slack at this offset")
+        why[i] = "; ".join(msgs)
+    return {"force": force, "stiffness": stiff, "group_tension": lines.tension.reshape(m, n_groups),
+            "group_sensitivity": sens}, why
+
+
+def _assemble(arm, force, stiffness, tension, e_rate):
+    """Rigid-body force (m, 6), stiffness (m, 6, 6) and group dT/dxi (m, 4, 6) (module docstring).
+
+    ``arm`` (m, 4, 3) are the rotated fairlead arms ``s_i``, ``force``, ``stiffness`` and
+    ``tension`` those of one line per group, ``e_rate`` (m, 3, 3) the Euler-rate maps.
+    """
+    n_l = LINES_PER_GROUP
+    s_arm = _skew(arm)
+    jac = np.zeros(arm.shape[:2] + (3, 6))
+    jac[..., :3] = np.eye(3)
+    jac[..., 3:] = -np.einsum("ngij,njk->ngik", s_arm, e_rate)
+    k_j = np.einsum("ngij,ngjk->ngik", stiffness, jac)
+    f6 = np.concatenate([force.sum(axis=1), np.einsum("ngij,ngj->ni", s_arm, force)], axis=-1)
+    k6 = np.concatenate([k_j.sum(axis=1), np.einsum("ngij,ngjk->nik", s_arm, k_j)], axis=1)
+    fs = np.einsum("ngij,ngjk->nik", _skew(force), s_arm)
+    k6[:, 3:, 3:] -= np.einsum("nij,njk->nik", fs, e_rate)
+    sens = -np.einsum("ngi,ngik->ngk", force, k_j) / np.maximum(tension, 1e-9)[..., None]
+    return n_l * f6, n_l * k6, sens
+
+
+class _LinearHydrostaticBody(Body):
+    """MoorPy Body with linear hydrostatics: ``F = f3 e_3 - C xi + F_ext`` plus the lines.
+
+    ``f3`` is the net buoyancy minus weight (upward) and ``C`` the 6x6 hydrostatic + gravity
+    restoring about the body reference point, in the same offset convention as MoorPy's
+    ``r6``. MoorPy's own weight/buoyancy/waterplane terms are zero (m = v = AWP = 0).
+    """
+
+    def __init__(self, system, c_hydro, f3, external_force):
+        super().__init__(system, len(system.bodyList) + 1, 0, np.zeros(6),
+                         f6Ext=np.asarray(external_force, float))
+        self.c_hydro = np.asarray(c_hydro, float)
+        self.f3 = float(f3)
+
+    def getForces(self, lines_only=False, all_DOFs=False):  # noqa: N802 (MoorPy API)
+        f6 = super().getForces(lines_only=lines_only, all_DOFs=True)
+        if not lines_only:
+            f6 = f6 - self.c_hydro @ self.r6
+            f6[2] += self.f3
+        return f6 if all_DOFs else f6[self.DOFs]
+
+    def getStiffnessA(self, lines_only=False, all_DOFs=False):  # noqa: N802 (MoorPy API)
+        k6 = super().getStiffnessA(lines_only=lines_only, all_DOFs=True)
+        if not lines_only:
+            k6 = k6 + self.c_hydro
+        return k6 if all_DOFs else k6[:, self.DOFs][self.DOFs, :]
+
+
+def build_system(kind, *, radius, draft, depth, angle_deg, line_length, f3=0.0,
+                 c_hydro=None, external_force=None) -> System:
+    """MoorPy ``System`` of one design: a free linear-hydrostatic body and all eight lines.
+
+    Scalars only. Anchors are fixed points on the seabed, fairleads points fixed to the body;
+    every line is a separate MoorPy ``Line`` (two coincident lines per group).
+    """
+    lt = line_type(kind)["moorpy"]
+    ms = System(depth=depth, rho=RHO_WATER, g=G)
+    body = _LinearHydrostaticBody(ms, np.zeros((6, 6)) if c_hydro is None else c_hydro, f3,
+                                  np.zeros(6) if external_force is None else external_force)
+    ms.bodyList.append(body)
+    fair, anchor = _layout(radius, draft, depth,
+                           _anchor_radius(kind, radius, draft, depth, angle_deg))
+    for g in range(len(_AZ)):
+        for _ in range(LINES_PER_GROUP):
+            pa = ms.addPoint(1, anchor[g])
+            pb = ms.addPoint(1, fair[g], body=body.number)
+            ms.addLine(line_length, lt, pointA=pa.number, pointB=pb.number)
+    ms.initialize()
+    return ms
+
+
+def static_equilibrium_reference(kind: str, *, radius, draft, depth, angle_deg, line_length,
+                                 f3, c_hydro, external_force) -> np.ndarray:
+    """Static offset by MoorPy's own equilibrium solver (independent reference, [T] 2.3.6).
+
+    Solves ``F_moor(xi) + f3 e_3 - C xi + F_ext = 0`` for the six dofs of a free MoorPy body
+    (``System.solveEquilibrium``, analytic system stiffness) carrying all eight lines.
+
+    Parameters
+    ----------
+    kind, radius, draft, depth, angle_deg, line_length : as :func:`at_offset`
+    f3 : (n,) net buoyancy minus weight, upward [N] (the zero-offset ``f3``)
+    c_hydro : (n, 6, 6) or (6, 6) hydrostatic + gravity restoring [N/m, N m/rad]
+    external_force : (n, 6) or (6,) constant force and moment about the reference point,
+        e.g. ``(800e3, 0, 0, 0, 72e6, 0)`` for the rated thrust at 90 m [N, N m]
+
+    Returns
+    -------
+    (n, 6) offsets ``(x, y, z, roll, pitch, yaw)`` [m, rad]; NaN rows where MoorPy failed
+    (logged as warnings).
+    """
+    c_all = np.asarray(c_hydro, float).reshape(-1, 6, 6)
+    f_all = np.asarray(external_force, float).reshape(-1, 6)
+    rows = np.broadcast_shapes((c_all.shape[0],), (f_all.shape[0],))[0]
+    b = _batch(rows, radius=radius, draft=draft, depth=depth, angle_deg=angle_deg,
+               line_length=line_length, f3=f3)
+    n = b["radius"].size
+    c_all, f_all = np.broadcast_to(c_all, (n, 6, 6)), np.broadcast_to(f_all, (n, 6))
+    out = np.full((n, 6), np.nan)
+    for i in range(n):
+        args = {key: float(val[i]) for key, val in b.items()}
+        try:
+            with quiet_moorpy():
+                ms = build_system(kind, c_hydro=c_all[i], external_force=f_all[i], **args)
+                ms.solveEquilibrium(tol=REFERENCE_TOL, maxIter=500)
+            out[i] = ms.bodyList[0].r6
+        except Exception as err:  # noqa: BLE001 - MoorPy raises bare Exceptions
+            logger.warning("MoorPy equilibrium failed for design %d (%s): %s", i, kind, err)
+    return out

@@ -1,0 +1,300 @@
+"""The thesis's full-factorial sweep of one problem: ``run_problem PROBLEM.py --sweep``.
+
+:func:`run_sweep` evaluates the grid of :func:`fowt_mdo.study.grid.thesis_grid` for the
+problem's mooring class, water depth and sea state (777 hulls times the class's pretension
+levels) through the problem's own OpenMDAO model, driven by
+:class:`fowt_mdo.optimise.sweep.SweepDriver` (one ``run_model`` per batch of designs) and
+recorded by the same :class:`fowt_mdo.recorders.HDF5Recorder` as an NSGA-II run, so
+:func:`fowt_mdo.recorders.read_run` reads it. Beside ``record.h5`` the run folder gets:
+
+- ``summary.json``: ``designs``, ``acceptable``, ``pareto`` (under the study's stability
+  convention), the same counts under each stability convention (``by_convention``), the
+  grid and the wall time;
+- ``pareto.csv``: the Pareto set (non-dominated acceptable designs) in report units;
+- ``conventions.csv``: per case, acceptable and Pareto-optimal under each stability
+  convention, and why not under the other one;
+- ``acceptable_panels.png`` and ``pareto_panels.png``: the thesis's views, every acceptable
+  design in four panels coloured by acceleration, and the Pareto-optimal ones alone.
+
+Both stability conventions (:data:`fowt_mdo.physics.hydrostatics.CONVENTIONS`) come out of one
+evaluation: after each model run the criteria component alone is run again under the other
+convention (only the C55 used by the two stability constraints differs), then restored.
+The record holds the study's own convention.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+import warnings
+from pathlib import Path
+
+import pandas as pd
+
+from fowt_mdo.constants import TONNE, G
+from fowt_mdo.optimise.pareto import non_dominated
+from fowt_mdo.physics.hydrostatics import CONVENTIONS
+from fowt_mdo.study.evaluate import BATCH_SIZE
+from fowt_mdo.study.grid import N_VOLUMES, thesis_grid
+
+logger = logging.getLogger(__name__)
+
+RECORD = "record.h5"
+SUMMARY = "summary.json"
+
+
+def make_recorder(study, path, **options):
+    """The HDF5 recorder of a study's runs (the same for NSGA-II and sweeps)."""
+    from fowt_mdo.recorders import HDF5Recorder
+    from fowt_mdo.study.spec import classify
+
+    return HDF5Recorder(path, run_info={"name": study.name, "specification": study.to_dict(),
+                                        "seed": study.seed},
+                        columns=study.recorder_columns(), classify=classify, **options)
+
+
+def convention_of(study) -> str:
+    """The study's stability convention (``"system"`` unless its criteria say otherwise)."""
+    return study.criteria.get("stability_convention", "system")
+
+
+def sweep_problem(study, grid: pd.DataFrame, *, batch_size: int = BATCH_SIZE):
+    """The study's model under a :class:`SweepDriver` holding ``grid`` (not run, set up).
+
+    Parameters
+    ----------
+    study : fowt_mdo.study.spec.Study
+        The problem (class, depth, sea state, criteria, model options).
+    grid : pandas.DataFrame
+        Designs: columns ``radius_m``, ``draft_m``, ``line_tension_t``.
+    batch_size : int
+        Designs per model run.
+
+    Returns
+    -------
+    openmdao.api.Problem
+    """
+    from fowt_mdo.optimise.sweep import SweepDriver
+
+    nb = max(4, min(int(batch_size), len(grid)))
+    prob = study.replace(pop_size=nb, batch=True).build()
+    prob.driver = SweepDriver(num_designs=nb, description=f"full-factorial sweep of "
+                              f"{len(grid)} designs ({study.mooring})")
+    prob.driver.set_designs({"radius": grid["radius_m"].to_numpy(float),
+                             "draft": grid["draft_m"].to_numpy(float),
+                             "line_tension": grid["line_tension_t"].to_numpy(float) * TONNE * G})
+    return prob
+
+
+class ConventionTap:
+    """Acceptability of every evaluated design under another stability convention.
+
+    A run listener of :class:`SweepDriver`: runs the model's ``merit`` component again
+    with ``stability_convention`` switched, keeps margins-based acceptability and reasons,
+    and restores the component.
+    """
+
+    def __init__(self, prob, convention: str):
+        self.prob, self.convention = prob, convention
+        self.case_ids, self.acceptable, self.reasons = [], [], []
+
+    def __call__(self, case_ids) -> None:
+        from fowt_mdo.study.spec import FLAGS, MARGINS, classify
+
+        merit = self.prob.model.merit
+        own = merit.options["stability_convention"]
+        n = len(case_ids)
+        merit.options["stability_convention"] = self.convention
+        try:
+            merit.run_solve_nonlinear()
+            values = {MARGINS: self.prob.get_val(MARGINS)[:n].copy(),
+                      FLAGS: self.prob.get_val(FLAGS)[:n].copy()}
+        finally:
+            merit.options["stability_convention"] = own
+            merit.run_solve_nonlinear()
+        ok, reasons = classify(values)
+        self.case_ids.extend(int(i) for i in case_ids)
+        self.acceptable.extend(bool(v) for v in ok)
+        self.reasons.extend(reasons)
+
+    def table(self) -> pd.DataFrame:
+        """``case_id`` index; ``acceptable`` and ``reason`` under :attr:`convention`."""
+        return pd.DataFrame({"acceptable": self.acceptable, "reason": self.reasons},
+                            index=pd.Index(self.case_ids, name="case_id"))
+
+
+def evaluate_grid(study, grid, record, *, batch_size=BATCH_SIZE, listener=None) -> pd.DataFrame:
+    """Run the sweep of ``grid`` into ``record``; return the other convention's table.
+
+    Parameters
+    ----------
+    study : fowt_mdo.study.spec.Study
+    grid : pandas.DataFrame
+        As for :func:`sweep_problem`.
+    record : pathlib.Path
+        Record file to write (must not exist).
+    batch_size : int
+        Designs per model run.
+    listener : callable, optional
+        ``listener(report)`` after every batch (progress).
+
+    Returns
+    -------
+    pandas.DataFrame
+        :meth:`ConventionTap.table` of the other stability convention.
+    """
+    prob = sweep_problem(study, grid, batch_size=batch_size)
+    prob.driver.add_recorder(make_recorder(study, record))
+    prob.setup()
+    study.set_fixed_inputs(prob)
+    other = next(c for c in CONVENTIONS if c != convention_of(study))
+    tap = ConventionTap(prob, other)
+    prob.driver.add_run_listener(tap)
+    if listener is not None:
+        prob.driver.add_batch_listener(listener)
+    run_driver_quietly(prob)
+    return tap.table()
+
+
+def run_driver_quietly(prob) -> None:
+    """``prob.run_driver()`` without OpenMDAO's no-partials warning (the physics declares no
+    partials and no driver here needs them), then ``prob.cleanup()`` whatever happened."""
+    from openmdao.utils.om_warnings import DerivativesWarning
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DerivativesWarning)
+            prob.run_driver()
+    finally:
+        prob.cleanup()
+
+
+def run_sweep(study, run_dir, *, radii=None, n_volumes: int = N_VOLUMES,
+              batch_size: int = BATCH_SIZE, listener=None) -> dict:
+    """Sweep the thesis grid of ``study`` into ``run_dir``; write record, tables, plots.
+
+    Parameters
+    ----------
+    study : fowt_mdo.study.spec.Study
+        The problem script's study (class, depth, sea state, criteria).
+    run_dir : str or pathlib.Path
+        Run folder (created); must not hold a record yet.
+    radii, n_volumes :
+        Restrict the grid (:func:`fowt_mdo.study.grid.thesis_hulls`); default the thesis's.
+    batch_size : int
+        Designs per model run, rounded down to whole hulls (a multiple of the class's
+        pretension levels), whose levels then share one hydrodynamic solve.
+    listener : callable, optional
+        ``listener(report)`` after every batch (progress).
+
+    Returns
+    -------
+    dict
+        The summary written to ``summary.json``.
+    """
+    run_dir = Path(run_dir)
+    record = run_dir / RECORD
+    if record.exists():
+        raise FileExistsError(f"{record} already holds a run; choose another run folder")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    grid = thesis_grid(study.mooring, water_depth=study.water_depth, hs=study.hs, radii=radii,
+                       n_volumes=n_volumes)
+    levels = int(grid["level"].nunique())
+    if batch_size >= levels:  # whole hulls per batch: their levels share one hydro solve
+        batch_size = levels * (batch_size // levels)
+    t0 = time.perf_counter()
+    other = evaluate_grid(study, grid, record, batch_size=batch_size, listener=listener)
+    seconds = time.perf_counter() - t0
+    grid_info = {"radii": "thesis (37)" if radii is None else [float(r) for r in radii],
+                 "n_volumes": int(n_volumes), "levels": levels, "batch_size": int(batch_size)}
+    return write_outputs(study, run_dir, other, grid=grid_info, seconds=seconds)
+
+
+def by_convention(run, other: pd.DataFrame, study) -> pd.DataFrame:
+    """Per case: acceptable and Pareto-optimal under each stability convention.
+
+    Parameters
+    ----------
+    run : fowt_mdo.recorders.RunRecord
+        The sweep's record (the study's convention).
+    other : pandas.DataFrame
+        :meth:`ConventionTap.table` of the other convention.
+    study : fowt_mdo.study.spec.Study
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``case_id`` index; ``acceptable_<c>``, ``pareto_<c>`` for both conventions and
+        ``reason_<other>``.
+    """
+    from fowt_mdo.study.spec import OBJECTIVES
+
+    cases = run.cases
+    objectives = cases[[name.split(".")[-1] for name in OBJECTIVES]].to_numpy(float)
+    own = convention_of(study)
+    alt = next(c for c in CONVENTIONS if c != own)
+    other = other.reindex(cases.index)
+    out = pd.DataFrame(index=cases.index)
+    out[f"acceptable_{own}"] = cases["acceptable"].to_numpy(bool)
+    out[f"acceptable_{alt}"] = other["acceptable"].fillna(False).to_numpy(bool)
+    for c in (own, alt):
+        out[f"pareto_{c}"] = non_dominated(objectives, out[f"acceptable_{c}"].to_numpy())
+    out[f"reason_{alt}"] = other["reason"].fillna("model run failed").to_numpy(object)
+    return out[[f"{k}_{c}" for c in CONVENTIONS for k in ("acceptable", "pareto")]
+               + [f"reason_{alt}"]]
+
+
+def write_outputs(study, run_dir, other, *, grid=None, seconds=float("nan")) -> dict:
+    """Summary, tables and plots of a recorded sweep in ``run_dir``; return the summary."""
+    from fowt_mdo.recorders import read_run
+    from fowt_mdo.study.report import plot_panels, report_table
+
+    run_dir = Path(run_dir)
+    run = read_run(run_dir / RECORD)
+    conv = by_convention(run, other, study)
+    conv.to_csv(run_dir / "conventions.csv")
+    own = convention_of(study)
+    recorded = set(run.pareto.index)
+    if recorded != set(conv.index[conv[f"pareto_{own}"]]):
+        logger.warning("%s: the record's Pareto set differs from the recomputed one", study.name)
+    report_table(run.pareto).to_csv(run_dir / "pareto.csv")
+    title = f"{study.name}: sweep"
+    plot_panels(report_table(run.cases[run.cases["acceptable"]]),
+                run_dir / "acceptable_panels.png", title=f"{title}, acceptable")
+    plot_panels(report_table(run.pareto), run_dir / "pareto_panels.png",
+                title=f"{title}, Pareto-optimal")
+    summary = {
+        "problem": study.name, "mooring": study.mooring, "water_depth_m": study.water_depth,
+        "hs_m": study.hs, "stability_convention": own, "designs": int(len(run.cases)),
+        "acceptable": int(run.cases["acceptable"].sum()), "pareto": int(len(run.pareto)),
+        "by_convention": {c: {"acceptable": int(conv[f"acceptable_{c}"].sum()),
+                              "pareto": int(conv[f"pareto_{c}"].sum())} for c in CONVENTIONS},
+        "grid": grid or {}, "seconds": round(float(seconds), 2), "record": RECORD,
+    }
+    (run_dir / SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def reason_tally(reasons) -> pd.Series:
+    """How often each failure reason occurs among ``reasons`` ('; '-separated strings).
+
+    Returns
+    -------
+    pandas.Series
+        Count per reason, most frequent first ('' entries, acceptable designs, skipped).
+    """
+    parts = [p for text in reasons if text for p in str(text).split("; ") if p]
+    return pd.Series(parts, dtype=object).value_counts() if parts else pd.Series(dtype=int)
+
+
+def summary_line(summary: dict) -> str:
+    """One line of a sweep summary, for the terminal."""
+    alt = {c: v for c, v in summary["by_convention"].items()
+           if c != summary["stability_convention"]}
+    text = ", ".join(f"{v['acceptable']} acceptable / {v['pareto']} Pareto under the {c} "
+                     "convention" for c, v in alt.items())
+    return (f"{summary['problem']} sweep: {summary['designs']} designs, "
+            f"{summary['acceptable']} acceptable, {summary['pareto']} on the Pareto front "
+            f"({summary['stability_convention']} convention; {text}) in "
+            f"{summary['seconds']:.0f} s")
