@@ -21,7 +21,10 @@ CHILD = r"""
 import json, sys, time
 sys.path.insert(0, "{wt}/benchmarks")
 import bench_throughput as b
-from fowt_mdo.study.evaluate import evaluate_designs
+try:
+    from fowt_mdo.study.evaluate import evaluate_designs
+except ImportError:  # a checkout from before the layers
+    from fowt_mdo.evaluate import evaluate_designs
 out = {{}}
 for kind in ("tlp", "slack", "taut"):
     rows = b.random_designs(kind, {n})

@@ -2,7 +2,8 @@
 
 Hull r = 10 m, d = 29.125 m, h = 200 m; 200 frequencies evenly spaced over 0.1-2.0 rad/s.
 
-- analytic (:mod:`fowt_mdo.physics.hydrodynamics.analytic`): median wall and CPU time of
+- analytic (:mod:`fowt_mdo.physics.hydrodynamics.analytic_batch`, a batch of one hull):
+  median wall and CPU time of
   ``--runs`` solves (after one warm-up call, which fills the hull-independent caches);
 - bem (:mod:`fowt_mdo.physics.hydrodynamics.bem`, Capytaine, axisymmetric mesh with lid): one solve
   with the cache disabled, timed once (it takes minutes at the default ``"fine"`` mesh).
@@ -14,8 +15,7 @@ Usage: ``python benchmarks/bench_hydro.py [--runs 21] [--resolution fine] [--no-
 The machine's load matters: the CPU time of the analytic solve is reported next to its wall
 time, since on a shared machine the wall time overstates the cost.
 
-``--batch``: the batched analytic solver instead (:mod:`fowt_mdo.physics.hydrodynamics.analytic_batch`).
-Hulls per second of :func:`fowt_mdo.physics.hydrodynamics.batch_coefficients` for batches of 1, 10,
+``--batch``: hulls per second of :func:`fowt_mdo.physics.hydrodynamics.batch_coefficients` for batches of 1, 10,
 100 and 1000 random hulls (radius 4-22 m, draft 2-50 m, depth 60 or 200 m) on the model's
 80-frequency grid, before (the hulls one by one, as ``batch_coefficients`` did) and after,
 medians of ``--repeats`` fresh batches; then the designs per second of

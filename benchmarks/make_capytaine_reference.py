@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from fowt_mdo.constants import RHO_WATER, G
-from fowt_mdo.physics.hydrodynamics import bem
+from fowt_mdo.physics.hydrodynamics import bem, bem_mesh
 
 LOG = logging.getLogger("make_capytaine_reference")
 
@@ -74,7 +74,7 @@ def solve_levels(radius, draft, depth, levels, omega):
     """Solve one hull at each mesh level; return a list of (level, layout, coeffs, seconds)."""
     runs = []
     for level in levels:
-        layout = bem.mesh_layout(radius=radius, draft=draft, resolution=level)
+        layout = bem_mesh.mesh_layout(radius=radius, draft=draft, resolution=level)
         start = time.perf_counter()
         a, b, x = bem.solve(radius, draft, depth, omega, rho=RHO_WATER, g=G,
                             resolution=level, cache=False)

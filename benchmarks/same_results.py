@@ -99,8 +99,8 @@ def _split(df: pd.DataFrame):
 def write_designs():
     numeric, other = _split(evaluate_table())
     np.savez_compressed(STORE / "designs.npz", numeric=numeric.to_numpy(),
-                        numeric_columns=np.array(numeric.columns),
-                        other=other.to_numpy(), other_columns=np.array(other.columns))
+                        numeric_columns=np.array(numeric.columns, dtype=str),
+                        other=other.to_numpy(dtype=str), other_columns=np.array(other.columns, dtype=str))
     return f"designs: stored {len(numeric)} rows x {numeric.shape[1]} numeric columns"
 
 
@@ -127,7 +127,7 @@ def check_designs():
         if rel.size and np.nanmax(np.where(excess > 0, rel, 0.0)) > worst:
             worst = float(np.nanmax(np.where(excess > 0, rel, 0.0)))
     for j, col in enumerate(stored["other_columns"]):
-        if col not in other or not np.array_equal(other[col].to_numpy(), stored["other"][:, j]):
+        if col not in other or not np.array_equal(other[col].to_numpy(dtype=str), stored["other"][:, j]):
             return False, f"designs: column {col} changed"
     line = (f"designs: {len(numeric)} rows, {len(stored['numeric_columns'])} numeric columns, "
             f"largest relative change {worst:.2e}")

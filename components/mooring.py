@@ -1,4 +1,5 @@
-"""Mooring block: the eight-line system at zero offset and at the static offset (MoorPy)."""
+"""Mooring block: the eight-line system at zero offset and at the static offset
+(:mod:`fowt_mdo.physics.mooring.system`)."""
 
 import numpy as np
 import openmdao.api as om

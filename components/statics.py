@@ -1,7 +1,8 @@
 """Statics block: steady surge, heave and pitch under thrust, an implicit component.
 
 The residual is the net steady force of :func:`fowt_mdo.physics.statics.residual` with the nonlinear
-MoorPy mooring force; its Jacobian uses the mooring stiffness at the current offset.
+mooring force (:func:`fowt_mdo.physics.mooring.system.at_offset`); its Jacobian uses the
+mooring stiffness at the current offset.
 
 The component solves itself (``solve_nonlinear``): a Newton iteration per design, batched,
 in which a design leaves the iteration once its residual is below tolerance, so that one

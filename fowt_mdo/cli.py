@@ -5,29 +5,15 @@
     run_problem PROBLEM.py [--run-dir DIR] [--pop-size N] [--generations N] [--seed S]
                            [--resume] [--n2]
     run_problem PROBLEM.py --sweep [--radii R,R,...] [--volumes N] [--run-dir DIR]
-    run_problem problems/thesis_study.py [--run-dir DIR] [--resume] [...]
+    run_problem problems/thesis_study.py [--run-dir DIR] [--resume] [--pop-size N]
+                           [--generations N] [--seed S] [--radii R,R,...] [--volumes N]
 
-``--sweep`` evaluates the thesis's full-factorial grid of the problem's class, depth and
-sea state instead of running NSGA-II (:mod:`fowt_mdo.study.sweep`; default folder
-``runs/<problem>_sweep/``); ``--radii`` and ``--volumes`` restrict the grid (quick looks,
-tests). A script defining a :class:`fowt_mdo.study.campaign.ThesisStudy` runs the thesis's
-ten cases and writes the study report (:mod:`fowt_mdo.study.campaign`).
-
-The run folder (default ``runs/<problem>/``) holds ``record.h5`` (every evaluation and
-generation, :mod:`fowt_mdo.recorders`), ``pareto.csv``, the PNG views of the front,
-``run.log`` (debug log, tracebacks of internal errors) and ``.lock`` (one writer at a time).
-
-Decisions:
-
-- An existing record is never overwritten: without ``--resume`` the run refuses (use
-  ``--resume`` to continue it, ``--run-dir`` for a new one). ``--resume`` on a folder
-  without a record is a usage error (a mistyped folder must not start a new run; a run
-  killed before its first generation left none: start it again without ``--resume``).
-- ``--resume`` may raise ``--generations`` (the run continues the same search); any other
-  change of the study refuses, as does a record of another problem.
-- ``--n2`` writes ``n2.html`` in the run folder and stops, like ``openmdao n2``.
-- The problem is set up before the run folder is touched, so ``openmdao n2 PROBLEM.py``
-  (which stops at ``final_setup``) leaves no record behind.
+A script's ``study`` is a :class:`fowt_mdo.study.Study` (NSGA-II, or with ``--sweep`` the
+thesis's full-factorial grid of its class, depth and sea state; ``--radii`` and
+``--volumes`` restrict the grid) or a :class:`fowt_mdo.study.campaign.ThesisStudy` (the
+thesis's ten cases and the study report). What each mode does in its run folder is
+:mod:`fowt_mdo.study.run`; :data:`MODE_OPTIONS` says which options each mode takes. This
+module parses, picks the mode and turns the outcome into an exit code.
 
 Exit codes: 0 done, 1 internal error (one line; traceback in ``run.log``), 2 bad input
 (one line on stderr, nothing overwritten) or a run folder that can no longer be written (a
@@ -38,25 +24,29 @@ resumes), 130 interrupted (the record resumes).
 from __future__ import annotations
 
 import argparse
-import contextlib
 import logging
-import os
-import re
 import runpy
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 
 from fowt_mdo.study import console
+from fowt_mdo.study.console import UsageError
 
 logger = logging.getLogger("fowt_mdo.cli")
 PROG = "run_problem"
-RECORD = "record.h5"
-
-
-class UsageError(Exception):
-    """Bad input: reported as one line, exit code 2."""
+#: the options that pick or shape a mode (argparse dests, in the order of the help)
+OPTIONS = ("pop_size", "generations", "seed", "resume", "n2", "sweep", "radii", "volumes")
+#: the options each mode takes (besides --run-dir), and what to say of any other option
+#: given: "<option> does not apply to <what>"
+MODE_OPTIONS = {
+    "nsga2": ({"pop_size", "generations", "seed", "resume", "n2"},
+              "an NSGA-II run (--radii and --volumes restrict a sweep: add --sweep)"),
+    "sweep": ({"sweep", "radii", "volumes"},
+              "--sweep (a sweep evaluates the grid once: no NSGA-II settings, --resume or --n2)"),
+    "thesis study": ({"pop_size", "generations", "seed", "resume", "radii", "volumes"},
+                     "the thesis study (--sweep and --n2 apply to one problem)"),
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -80,7 +70,7 @@ def _parser(with_problem: bool) -> argparse.ArgumentParser:
                    help="evaluate the thesis's full-factorial grid instead of running NSGA-II")
     p.add_argument("--radii", type=_radii, metavar="R,R,...",
                    help="sweep only these hull radii [m] (default: the thesis's 37)")
-    p.add_argument("--volumes", type=int, metavar="N",
+    p.add_argument("--volumes", type=_count, metavar="N",
                    help="sweep N volumes per radius (default: the thesis's 21)")
     return p
 
@@ -101,6 +91,16 @@ def _radii(text: str) -> list:
     return values
 
 
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
 def main(argv=None) -> int:
     """Entry point of ``run_problem``; return the exit code."""
     argv = sys.argv[1:] if argv is None else list(argv)
@@ -116,20 +116,17 @@ def run(study, argv=None) -> None:
     """What a problem script's ``if __name__ == "__main__": run(study)`` does: run its
     :class:`~fowt_mdo.study.Study` (or :class:`~fowt_mdo.study.campaign.ThesisStudy`) as
     ``run_problem`` would, with ``argv`` (default ``sys.argv[1:]``), then exit with the code."""
-    sys.exit(run_study(study, sys.argv[1:] if argv is None else list(argv)))
-
-
-def run_study(study, argv) -> int:
-    """Run ``study`` with command-line ``argv``; return the exit code."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        args = _parser(False).parse_args(list(argv))
+        args = _parser(False).parse_args(argv)
     except UsageError as err:
-        return _fail(err, 2)
-    return _run_checked(study, args)
+        sys.exit(_fail(err, 2))
+    sys.exit(_run_checked(study, args))
 
 
 def load_study(path):
     """The ``study`` defined by the problem script at ``path`` (raise UsageError if none)."""
+    from fowt_mdo.study.campaign import ThesisStudy
     from fowt_mdo.study.spec import Study
 
     path = Path(path)
@@ -140,13 +137,11 @@ def load_study(path):
     except SystemExit as err:
         raise UsageError(f"problem script {path} exited while loading (code {err.code})") \
             from None
-    except ValueError as err:  # a Study validation error names its field
+    except ValueError as err:  # a Study input check names its field
         raise UsageError(f"{path}: {err}") from None
     except Exception as err:  # noqa: BLE001 -- any failure of a user script is bad input
         raise UsageError(f"problem script {path} failed: {type(err).__name__}: {err}") from None
     study = namespace.get("study")
-    from fowt_mdo.study.campaign import ThesisStudy
-
     if not isinstance(study, (Study, ThesisStudy)):
         raise UsageError(f"problem script {path} defines no `study = Study(...)`")
     return study
@@ -182,22 +177,45 @@ def _run_checked(study, args) -> int:
 
 def _dispatch(study, args) -> int:
     """NSGA-II run, sweep, or the thesis study, as the script and the options say."""
+    from fowt_mdo.study import run
     from fowt_mdo.study.spec import Study
 
+    mode = "sweep" if args.sweep else "nsga2"
     if not isinstance(study, Study):  # a ThesisStudy (problems/thesis_study.py)
-        from fowt_mdo.study.campaign import run_cli
-
+        mode = "thesis study"
         _not_under_mpirun("the thesis study (it starts its own worker processes)")
-        try:
-            return run_cli(study, args)
-        except ValueError as err:
-            raise UsageError(str(err)) from None
-    if args.sweep:
+    elif args.sweep:
         _not_under_mpirun("--sweep (it batches the grid in one process)")
-        return _run_sweep(study, args)
-    if args.radii is not None or args.volumes is not None:
-        raise UsageError("--radii and --volumes restrict a sweep: use them with --sweep")
-    return _run(study, args)
+    _check_options(mode, args)
+    try:
+        study = study.replace(**_overrides(mode, args))
+    except ValueError as err:
+        raise UsageError(str(err)) from None
+    if mode == "thesis study":
+        return run.campaign(study, args.run_dir, resume=args.resume)
+    if mode == "sweep":
+        return run.sweep(study, args.run_dir, radii=args.radii, n_volumes=args.volumes)
+    return run.optimise(study, args.run_dir, resume=args.resume, n2=args.n2)
+
+
+def _check_options(mode: str, args) -> None:
+    """Refuse the options ``mode`` does not take (:data:`MODE_OPTIONS`), in one line."""
+    takes, what = MODE_OPTIONS[mode]
+    given = [name for name in OPTIONS
+             if getattr(args, name) not in (None, False) and name not in takes]
+    if given:
+        flags = [f"--{name.replace('_', '-')}" for name in given]
+        verb = "does" if len(flags) == 1 else "do"
+        raise UsageError(f"{' and '.join(flags)} {verb} not apply to {what}")
+
+
+def _overrides(mode: str, args) -> dict:
+    """The study's fields that the options change (``None``: unchanged)."""
+    changes = {"pop_size": args.pop_size, "generations": args.generations, "seed": args.seed}
+    if mode == "thesis study":
+        changes.update(n_volumes=args.volumes,
+                       radii=None if args.radii is None else tuple(args.radii))
+    return changes
 
 
 class _QuietExit(Exception):
@@ -211,215 +229,9 @@ class _QuietExit(Exception):
 def _not_under_mpirun(what: str) -> None:
     """Refuse ``what`` under ``mpirun -n N > 1``: rank 0 says why in one line, every rank
     exits 2 (a run that every rank would repeat, writing the same folder)."""
-    from fowt_mdo.optimise import mpi as driver_mpi
+    from fowt_mdo.optimise import mpi
 
-    if driver_mpi.world_size() > 1:
-        if driver_mpi.is_worker():
+    if mpi.world_size() > 1:
+        if mpi.is_worker():
             raise _QuietExit(2)
         raise UsageError(f"{what} does not spread over MPI ranks: run it without mpirun")
-
-
-def _run_sweep(study, args) -> int:
-    from fowt_mdo.recorders import read_run
-    from fowt_mdo.study.grid import N_VOLUMES
-    from fowt_mdo.study.report import format_table, report_table
-    from fowt_mdo.study.sweep import RECORD as SWEEP_RECORD
-    from fowt_mdo.study.sweep import run_sweep, summary_line
-
-    if args.resume or args.n2:
-        raise UsageError("--sweep cannot be combined with --resume or --n2")
-    if args.volumes is not None and args.volumes < 1:
-        raise UsageError(f"--volumes must be at least 1, got {args.volumes}")
-    run_dir = args.run_dir if args.run_dir is not None else Path("runs") / f"{study.name}_sweep"
-    if (run_dir / SWEEP_RECORD).exists():
-        raise UsageError(f"{run_dir / SWEEP_RECORD} already holds a sweep; choose another "
-                         "--run-dir")
-    _prepare_folder(run_dir)
-    with _locked_and_logged(run_dir):
-        summary = run_sweep(study, run_dir, radii=args.radii, listener=_sweep_progress,
-                            n_volumes=N_VOLUMES if args.volumes is None else args.volumes)
-    print(summary_line(summary))
-    print(format_table(report_table(read_run(run_dir / SWEEP_RECORD).pareto)))
-    print(f"record, summary.json, pareto.csv and plots in {run_dir}")
-    return 0
-
-
-def _sweep_progress(report) -> None:
-    logger.info("sweep batch %d/%d  designs %d  acceptable %d  front %d  elapsed %s  ETA %s",
-                report.generation, report.n_generations, report.n_eval, report.n_feasible,
-                report.front_size, _clock(report.elapsed), _clock(report.eta))
-
-
-def _run(study, args) -> int:
-    from fowt_mdo.optimise import mpi as driver_mpi
-    from fowt_mdo.recorders import HDF5Recorder
-
-    try:
-        study = study.replace(pop_size=args.pop_size, generations=args.generations,
-                              seed=args.seed)
-    except ValueError as err:
-        raise UsageError(str(err)) from None
-    run_dir = args.run_dir if args.run_dir is not None else Path("runs") / study.name
-    record = run_dir / RECORD
-    recorder = _recorder(HDF5Recorder, study, record)
-    prob = study.build()
-    prob.driver.add_recorder(recorder)
-    prob.setup()
-    study.set_fixed_inputs(prob)
-    prob.final_setup()  # `openmdao n2 PROBLEM.py` stops here, before any file is touched
-    if driver_mpi.is_worker():  # mpirun ranks > 0 evaluate rank 0's designs, write nothing
-        prob.run_driver()
-        return 0
-    if args.resume and not record.exists():  # before anything is written
-        raise UsageError(f"--resume: {run_dir} holds no record to continue; start the run "
-                         "without --resume, or give the right --run-dir")
-    _prepare_folder(run_dir)
-    if args.n2:
-        return _write_n2(prob, run_dir)
-    with _locked_and_logged(run_dir):
-        try:
-            todo = _plan(study, args, prob, recorder, record)
-            if todo:
-                _optimise(prob, record)
-            _finish(study, record, run_dir)
-        finally:
-            _close(prob)
-    return 0
-
-
-@contextlib.contextmanager
-def _locked_and_logged(run_dir: Path):
-    """Hold the run folder's lock (taken: a usage error) and write ``run.log`` meanwhile."""
-    from fowt_mdo.recorders import RunLock, RunLockedError
-
-    try:
-        lock = RunLock(run_dir).acquire()
-    except RunLockedError as err:
-        raise UsageError(str(err)) from None
-    log = console.attach_log(run_dir)
-    try:
-        yield
-    finally:
-        logging.getLogger("fowt_mdo").removeHandler(log)
-        log.close()
-        lock.release()
-
-
-def _recorder(cls, study, record):
-    from fowt_mdo.study.spec import classify
-
-    return cls(record, run_info={"name": study.name, "specification": study.to_dict(),
-                                 "seed": study.seed},
-               columns=study.recorder_columns(), classify=classify)
-
-
-def _prepare_folder(run_dir: Path) -> None:
-    try:
-        run_dir.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=run_dir):
-            pass
-    except OSError as err:
-        raise UsageError(f"run folder {run_dir} is not writable ({err.strerror or err})") \
-            from None
-
-
-def _write_n2(prob, run_dir: Path) -> int:
-    import openmdao.api as om
-
-    out = run_dir / "n2.html"
-    om.n2(prob, outfile=str(out), show_browser=False, display_in_notebook=False)
-    print(f"wrote {out}")
-    return 0
-
-
-def _plan(study, args, prob, recorder, record: Path) -> bool:
-    """Check the record against the run; return True when generations remain to run."""
-    from fowt_mdo.recorders import RecordError, check_same_problem, load_checkpoint
-    from fowt_mdo.recorders.resume import remove_stale_temp
-    from fowt_mdo.study.spec import NOT_IDENTIFYING
-
-    remove_stale_temp(record)
-    if not record.exists():
-        return True
-    if not args.resume:
-        raise UsageError(f"{record} already holds a run; continue it with --resume, or "
-                         "choose another --run-dir")
-    try:
-        meta = check_same_problem(record, study.name, study.to_dict(), ignore=NOT_IDENTIFYING)
-        checkpoint = load_checkpoint(record)
-    except RecordError as err:
-        raise UsageError(str(err)) from None
-    done = int(meta["last_generation"])
-    if done >= study.generations:
-        logger.info("%s already holds %d generations: nothing to evaluate", record, done)
-        return False
-    recorder.append = True
-    prob.driver.resume_from(checkpoint)
-    return True
-
-
-def _optimise(prob, record: Path) -> None:
-    prob.driver.add_generation_listener(_progress)
-    logger.info("NSGA-II: population %d, %d generations, seed %d, %d design(s) per model run",
-                *(prob.driver.options[k] for k in ("pop_size", "generations", "seed",
-                                                    "num_designs")))
-    try:
-        prob.run_driver()
-    except OSError as err:
-        from fowt_mdo.recorders import RecordError, read_metadata
-
-        try:
-            kept = f"generation {read_metadata(record)['last_generation']}"
-        except RecordError:
-            kept = "its last complete generation"
-        raise UsageError(f"cannot write the record {record} ({_os_reason(err)}); it stays "
-                         f"readable up to {kept}: make room and continue with --resume") \
-            from None
-
-
-def _os_reason(err: OSError) -> str:
-    """The operating system's words for ``err`` (h5py wraps them in a long message)."""
-    match = re.search(r"error message = '([^']+)'", str(err))
-    if match:
-        return match.group(1)
-    if err.errno:
-        return os.strerror(err.errno)
-    return str(err).splitlines()[0] if str(err) else type(err).__name__
-
-
-def _close(prob) -> None:
-    """Shut the recorders down: a generation still being written is finished first."""
-    try:
-        prob.cleanup()
-    except OSError as err:  # reported already if the run failed on it; else say so here
-        logger.error("the record could not be completed: %s", err)
-
-
-def _progress(report) -> None:
-    logger.info("generation %d/%d  evaluations %d  acceptable %d  front %d  elapsed %s  ETA %s",
-                report.generation, report.n_generations, report.n_eval, report.n_feasible,
-                report.front_size, _clock(report.elapsed), _clock(report.eta))
-
-
-def _clock(seconds: float) -> str:
-    seconds = round(seconds)
-    h, rest = divmod(seconds, 3600)
-    return f"{h}:{rest // 60:02d}:{rest % 60:02d}"
-
-
-def _finish(study, record: Path, run_dir: Path) -> None:
-    from fowt_mdo.recorders import read_run
-    from fowt_mdo.study.report import format_table, plot_front, report_table
-
-    run = read_run(record)
-    table = report_table(run.pareto)
-    try:
-        table.to_csv(run_dir / "pareto.csv")
-        plot_front(run.cases, run.pareto, run_dir, title=study.name)
-    except OSError as err:
-        raise UsageError(f"cannot write the report in {run_dir} ({_os_reason(err)}); the "
-                         f"record {record} is complete") from None
-    print(f"{study.name}: {len(run.cases)} evaluations, {int(run.cases['acceptable'].sum())} "
-          f"acceptable, {len(table)} on the Pareto front ({run.metadata['status']})")
-    print(format_table(table))
-    print(f"record, pareto.csv and plots in {run_dir}")

@@ -1,70 +1,41 @@
 """OpenMDAO case recorder writing one crash-safe HDF5 record per optimisation run.
 
 Attach :class:`HDF5Recorder` to a driver (``prob.driver.add_recorder(rec)``). Every model
-run is buffered in memory (a few microseconds per case); the driver's
-``commit_generation`` hook (:class:`fowt_mdo.optimise.nsga2.NSGA2Driver` calls it once per
-generation) writes the buffered cases, the surviving population, the current Pareto set and
-the algorithm checkpoint in one transaction. The layout is described in
-:mod:`fowt_mdo.recorders.schema`.
-
-Crash safety (why not SWMR or in-place appends)
------------------------------------------------
-HDF5 updates its metadata in place; a process killed in the middle of a write (``kill -9``,
-power loss) can leave a file that no longer opens, and SWMR mode does not protect a
-*writer* that dies (the file keeps its "open for writing" mark and needs ``h5clear``).
-So every generation is committed copy-on-write:
-
-1. the record is read into memory and HDF5 appends the new generation there (h5py on a
-   ``BytesIO``: HDF5 itself never writes to disk, so a full disk or a read-only folder
-   cannot leave the library in a broken state -- with on-disk writes a full disk made HDF5
-   fail in its close and crash the process at exit),
-2. the new image is written to ``record.h5.tmp`` with plain writes and ``fsync``-ed,
-3. ``os.replace`` renames it over ``record.h5`` (atomic on POSIX), and the folder is fsynced.
+run is buffered in memory; the driver's ``commit_generation`` hook
+(:class:`fowt_mdo.optimise.base.BatchedDriver` calls it once per generation) writes the
+buffered cases, the surviving population, the current Pareto set and the algorithm
+checkpoint in one atomic update (:mod:`fowt_mdo.recorders.atomic`). The layout is
+described in :mod:`fowt_mdo.recorders.schema`.
 
 At any instant ``record.h5`` is therefore a complete, closed file ending at a generation
 boundary, holding exactly the cases of generations ``1..last_generation`` and the checkpoint
-taken right after the last of them. A kill mid-commit leaves the previous generation's file
-plus a stale ``.tmp`` that the next commit overwrites. Cases of an unfinished generation are
-lost by design: the checkpoint that would continue from them does not exist, and a resumed
-run evaluates them again (they were never recorded). A commit that fails (full disk, a
-folder that is no longer writable) deletes its copy and raises: ``record.h5`` keeps the
-last complete generation. ``tests/test_crash_safety.py`` SIGKILLs real runs at random
-moments, and in the middle of writes, and checks that every resumed run ends with the
-populations and Pareto set of the uninterrupted run. Free-space tracking is persistent
-(``fs_persist``), so replacing the checkpoint each generation does not grow the file.
+taken right after the last of them. Cases of an unfinished generation are lost by design:
+the checkpoint that would continue from them does not exist, and a resumed run evaluates
+them again (they were never recorded). ``tests/test_crash_safety.py`` checks that every
+run killed at random moments and resumed ends with the populations and Pareto set of the
+uninterrupted run.
 
-Cost: the in-memory part is what OpenMDAO's ``record_iteration`` calls per case; the commit
-is paid once per generation and amortised over the population (see
-``benchmarks/bench_recorder.py``).
+The commit is paid once per generation, on a worker thread while the next generation is
+evaluated, and amortised over the population (``benchmarks/bench_recorder.py``,
+``benchmarks/recorder.md``).
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
-import io
 import logging
-import os
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
-import h5py
 import numpy as np
 from openmdao.recorders.case_recorder import CaseRecorder
 
-from fowt_mdo.recorders import schema
+from fowt_mdo.recorders import atomic, schema
 
 logger = logging.getLogger(__name__)
-
-#: test hook: seconds to sleep in the middle of every commit, half of the new record
-#: written to ``record.h5.tmp``, so that a test can SIGKILL a real run during a write
-#: (``tests/test_crash_safety.py``); unset, or 0, in normal runs
-PAUSE_ENV = "FOWT_MDO_TEST_COMMIT_PAUSE"
-
-
 
 @dataclass
 class _Var:
@@ -294,33 +265,9 @@ class HDF5Recorder(CaseRecorder):
         return ok, reasons
 
     def _atomic_update(self, write) -> None:
-        image = self._updated_image(write)
-        tmp = self.path.with_name(self.path.name + ".tmp")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        try:
-            _write_new_file(tmp, image, fsync=self.fsync)
-        except BaseException:
-            with contextlib.suppress(OSError):  # give a full disk its space back
-                tmp.unlink(missing_ok=True)
-            raise
-        os.replace(tmp, self.path)
-        if self.fsync:
-            _fsync(self.path.parent)
+        create = None if self.append and self.path.exists() else self._create
+        atomic.update(self.path, write, create=create, fsync=self.fsync)
         self.append = True  # every later commit continues this file
-
-    def _updated_image(self, write) -> memoryview:
-        """The record's bytes with ``write(f)`` applied, HDF5 working in memory only."""
-        if self.append and self.path.exists():
-            buffer = io.BytesIO(self.path.read_bytes())
-            with h5py.File(buffer, "r+") as f:
-                write(f)
-        else:
-            buffer = io.BytesIO()
-            with h5py.File(buffer, "w", libver=("v110", "latest"), fs_strategy="fsm",
-                           fs_persist=True) as f:
-                self._create(f)
-                write(f)
-        return buffer.getbuffer()
 
     def _create(self, f) -> None:
         info = self.run_info
@@ -337,10 +284,10 @@ class HDF5Recorder(CaseRecorder):
                            "versions": schema.to_json(schema.package_versions()),
                            "driver": schema.to_json(self._driver_options),
                            "variables": schema.to_json(variables)})
-        _table(f, "cases", schema.case_dtype((v.key, v.width) for v in self._vars))
-        _table(f, "generations", schema.GENERATION_DTYPE)
-        _table(f, "populations", schema.POPULATION_DTYPE)
-        _table(f, "pareto", np.int64)
+        schema.new_table(f, "cases", schema.case_dtype((v.key, v.width) for v in self._vars))
+        schema.new_table(f, "generations", schema.GENERATION_DTYPE)
+        schema.new_table(f, "populations", schema.POPULATION_DTYPE)
+        schema.new_table(f, "pareto", np.int64)
         f.create_dataset("checkpoint", shape=(0,), maxshape=(None,), dtype=np.uint8,
                          chunks=(1 << 14,))
 
@@ -350,11 +297,11 @@ class HDF5Recorder(CaseRecorder):
         if len(ids) and ids[0] != n_cases:
             raise schema.RecordError(f"record {self.path} holds {n_cases} cases but the run "
                                      f"continues at case {ids[0]}")
-        _append(f["cases"], cases)
+        schema.append_rows(f["cases"], cases)
         if report.generation > int(f.attrs["last_generation"]):
             self._append_generation(f, report)
-        _replace(f["pareto"], np.asarray(report.pareto_ids, np.int64))
-        _replace(f["checkpoint"], np.frombuffer(report.checkpoint, dtype=np.uint8))
+        schema.replace_rows(f["pareto"], np.asarray(report.pareto_ids, np.int64))
+        schema.replace_rows(f["checkpoint"], np.frombuffer(report.checkpoint, dtype=np.uint8))
         f.attrs.update({
             "specification": schema.to_json(self.run_info.get("specification", {})),
             "n_cases": n_cases + len(ids),
@@ -369,9 +316,9 @@ class HDF5Recorder(CaseRecorder):
         members["generation"] = report.generation
         for key in ("case_id", "rank", "crowding"):
             members[key] = pop[key]
-        _append(f["populations"], members)
-        _append(f["generations"], np.array([(
-            report.generation, report.n_eval, report.n_feasible, report.front_size,
+        schema.append_rows(f["populations"], members)
+        schema.append_rows(f["generations"], np.array([(
+            report.generation, report.n_eval, report.n_acceptable, report.front_size,
             report.elapsed, time.time())], dtype=schema.GENERATION_DTYPE))
 
 
@@ -381,7 +328,7 @@ class _PlainRun:
 
     n_eval: int
     generation: int = 0
-    n_feasible: int = 0
+    n_acceptable: int = 0
     front_size: int = 0
     elapsed: float = 0.0
     population: dict = None
@@ -400,63 +347,8 @@ def _bounds_classify(variables, values, n):
     for v in variables:
         if v.role != "constraint":
             continue
-        val = values[v.name]
-        bad = ~np.isfinite(val)
-        if "lower" in v.bounds:
-            bad |= val < v.bounds["lower"]
-        if "upper" in v.bounds:
-            bad |= val > v.bounds["upper"]
-        if "equals" in v.bounds:
-            bad |= ~np.isclose(val, v.bounds["equals"])
+        bad = schema.bounds_violated(values[v.name], v.bounds)
         for i, j in zip(*np.nonzero(bad)):
             reasons[i].append(f"{v.columns[j]} violated")
         ok &= ~np.any(bad, axis=1)
     return ok, ["; ".join(dict.fromkeys(r)) for r in reasons]
-
-
-def _table(f, key, dtype):
-    """An empty, resizable, chunked table of rows of ``dtype``."""
-    rows = max(16, 4096 // np.dtype(dtype).itemsize)  # about 4 KB per chunk
-    f.create_dataset(key, shape=(0,), maxshape=(None,), dtype=dtype, chunks=(rows,))
-
-
-def _append(dataset, rows) -> None:
-    if len(rows) == 0:
-        return
-    n = dataset.shape[0]
-    dataset.resize(n + len(rows), axis=0)
-    dataset[n:] = rows
-
-
-def _replace(dataset, values) -> None:
-    dataset.resize(len(values), axis=0)
-    if len(values):
-        dataset[:] = values
-
-
-def _fsync(path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
-
-
-def _write_new_file(path, data, *, fsync) -> None:
-    """Write ``data`` to a new file at ``path`` with plain writes, and fsync it."""
-    half = len(data) // 2
-    with open(path, "wb") as out:
-        out.write(data[:half])
-        _pause_for_tests(out)
-        out.write(data[half:])
-        out.flush()
-        if fsync:
-            os.fsync(out.fileno())
-
-
-def _pause_for_tests(out) -> None:
-    """Sleep ``$FOWT_MDO_TEST_COMMIT_PAUSE`` seconds with the copy half written (tests)."""
-    pause = float(os.environ.get(PAUSE_ENV) or 0.0)
-    if pause > 0.0:
-        out.flush()
-        time.sleep(pause)

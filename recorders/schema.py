@@ -19,10 +19,11 @@
                       eval_seconds  float64  wall time of the evaluation [s]
                       time          float64  when it was recorded [s since the epoch]
     /generations    compound, one row per completed generation: generation, n_eval,
-                    n_feasible, front_size, elapsed [s], time
+                    n_feasible (the acceptable evaluations so far: the format's name for
+                    them), front_size, elapsed [s], time
     /populations    compound, the population that survived each generation:
-                    generation, case_id, rank (-1 if infeasible), crowding
-    /pareto         int64 case ids: feasible non-dominated designs of the latest
+                    generation, case_id, rank (-1 if not acceptable), crowding
+    /pareto         int64 case ids: acceptable non-dominated designs of the latest
                     population; the final Pareto set once status is 'complete'
     /checkpoint     uint8 bytes: the pickled pymoo algorithm after last_generation
 
@@ -108,3 +109,52 @@ def to_json(value) -> str:
         return str(obj)
 
     return json.dumps(value, default=default, sort_keys=True)
+
+
+def bounds_violated(values, bounds) -> np.ndarray:
+    """Where constraint values break their declared bounds (the default ``acceptable``).
+
+    Parameters
+    ----------
+    values : numpy.ndarray, shape (n, width)
+        One constraint's values of ``n`` designs.
+    bounds : dict
+        ``lower``, ``upper`` and ``equals`` as OpenMDAO declares them (absent or None: no
+        such bound), broadcastable to ``values``.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (n, width)
+        True where a value is not finite, below ``lower``, above ``upper`` or not
+        ``numpy.isclose`` to ``equals``.
+    """
+    bad = ~np.isfinite(values)
+    if bounds.get("lower") is not None:
+        bad |= values < bounds["lower"]
+    if bounds.get("upper") is not None:
+        bad |= values > bounds["upper"]
+    if bounds.get("equals") is not None:
+        bad |= ~np.isclose(values, bounds["equals"])
+    return bad
+
+
+def new_table(f, key, dtype) -> None:
+    """An empty, resizable, chunked table ``key`` of rows of ``dtype`` in the open file ``f``."""
+    rows = max(16, 4096 // np.dtype(dtype).itemsize)  # about 4 KB per chunk
+    f.create_dataset(key, shape=(0,), maxshape=(None,), dtype=dtype, chunks=(rows,))
+
+
+def append_rows(dataset, rows) -> None:
+    """Append ``rows`` to a table made by :func:`new_table` (one resize, one write)."""
+    if len(rows) == 0:
+        return
+    n = dataset.shape[0]
+    dataset.resize(n + len(rows), axis=0)
+    dataset[n:] = rows
+
+
+def replace_rows(dataset, values) -> None:
+    """Make ``values`` the whole content of a resizable dataset."""
+    dataset.resize(len(values), axis=0)
+    if len(values):
+        dataset[:] = values

@@ -32,7 +32,7 @@ MODULE_KIND = {
     "test_resume": "integration", "test_sweep": "integration",
     "test_cli": "end_to_end", "test_crash_safety": "end_to_end", "test_mpi": "end_to_end",
     "test_newcomer": "end_to_end", "test_notebooks": "end_to_end",
-    "test_physical_guards": "end_to_end", "test_validation": "end_to_end",
+    "test_physical_guards": "end_to_end", "test_study_checks": "end_to_end",
 }
 #: tests whose kind differs from their module's: (module, test function) -> kind
 TEST_KIND = {
@@ -41,6 +41,7 @@ TEST_KIND = {
         "test_hypervolume_of_a_box_and_of_a_dominated_point", "test_restricted_grid")},
     ("test_sweep", "test_cli_sweep_end_to_end"): "end_to_end",
     ("test_sweep", "test_thesis_study_tiny"): "end_to_end",
+    ("test_sweep", "test_thesis_study_on_two_workers_gives_the_same_results"): "end_to_end",
     ("test_evaluate_workers", "test_repeated_rows_reconstructs_every_row"): "unit",
     ("test_evaluate_workers", "test_cli_workers"): "end_to_end",
     ("test_model", "test_cli_reports_bad_rows_and_still_writes_the_good"): "end_to_end",
@@ -48,8 +49,9 @@ TEST_KIND = {
     ("test_resume", "test_toy_sigkill_in_the_middle_of_a_write"): "end_to_end",
     ("test_resume", "test_real_run_killed_after_generation_1_resumes_to_the_same_pareto_set"):
         "end_to_end",
-    **{("test_validation", name): "integration" for name in (
+    **{("test_study_checks", name): "integration" for name in (
         "test_every_field_of_a_study_has_a_bad_case", "test_each_bad_field_is_one_line_naming_it",
+        "test_a_study_round_trips_through_its_specification",
         "test_an_unknown_field_in_a_stored_specification_is_named")},
 }
 

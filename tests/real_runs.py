@@ -37,15 +37,16 @@ N_CASES = 24  # 3 generations of 8
 PAUSING_MAIN = """
 import sys, time
 from fowt_mdo import cli
+from fowt_mdo.study import run
 
-progress = cli._progress
+progress = run._progress
 
 def pausing(report):
     progress(report)
     if report.generation == 1:
         time.sleep(60)
 
-cli._progress = pausing
+run._progress = pausing
 sys.exit(cli.main(sys.argv[1:]))
 """
 

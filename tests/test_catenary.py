@@ -525,11 +525,3 @@ def test_compiled_fairlead_force_matches_numpy_reference():
                                            length=200.0, **WIRE)
     assert one["force"].shape == (3,) and one["stiffness"].shape == (3, 3)
     assert one["h"].shape == () and one["regime"].shape == ()
-
-
-def test_kernel_constants_match():
-    from fowt_mdo.physics.mooring import catenary_kernel as ck
-    for name in ("STEP_SHRINK", "H_FLOOR", "SERIES_X", "GUESS_ITER"):
-        assert getattr(ck, name) == getattr(cat, name), name
-    assert [cat.REGIMES[c] for c in (ck.SUSPENDED, ck.TOUCHDOWN, ck.SLACK, ck.INFEASIBLE)] == \
-        ["suspended", "touchdown", "slack", "infeasible"]

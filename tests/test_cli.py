@@ -14,7 +14,6 @@ import real_runs
 from fowt_mdo import cli
 from fowt_mdo.constants import TONNE, G
 from fowt_mdo.recorders import RunLock, read_run
-from fowt_mdo.study.spec import Study
 
 REPO = Path(__file__).resolve().parents[1]
 PROBLEMS = sorted((REPO / "problems").glob("*.py"))
@@ -132,6 +131,23 @@ def test_bad_scripts_and_options(tmp_path, capsys):
     _bad(capsys, [script, "--run-dir", blocker / "run"], "is not writable")
 
 
+@pytest.mark.parametrize(("script", "options", "refused"), [
+    ("slack_6m.py", ["--radii", "10"], "--radii does not apply to an NSGA-II run"),
+    ("slack_6m.py", ["--volumes", "2"], "--volumes does not apply to an NSGA-II run"),
+    ("slack_6m.py", ["--sweep", "--resume", "--n2"], "--resume and --n2 do not apply to --sweep"),
+    ("slack_6m.py", ["--sweep", "--seed", "3"], "--seed does not apply to --sweep"),
+    ("thesis_study.py", ["--sweep"], "--sweep does not apply to the thesis study"),
+    ("thesis_study.py", ["--n2"], "--n2 does not apply to the thesis study"),
+    ("slack_6m.py", ["--sweep", "--volumes", "0"], "--volumes: must be at least 1, got 0"),
+])
+def test_options_a_mode_does_not_take_are_refused(tmp_path, capsys, monkeypatch, script, options,
+                                                  refused):
+    """cli.MODE_OPTIONS: what combines with what, refused before anything is written."""
+    monkeypatch.chdir(tmp_path)
+    _bad(capsys, [REPO / "problems" / script, *options], refused)
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_console_script_gives_one_line_and_exit_2():
     exe = Path(sys.executable).with_name("run_problem")
     proc = subprocess.run([str(exe), "missing.py", "--bogus"], capture_output=True,
@@ -223,24 +239,3 @@ def test_n2_from_the_script_and_from_openmdao(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert _check_n2_model(_n2_page_model(tmp_path / "om_n2.html")) == ours
     assert not (tmp_path / "runs").exists()  # stopped at final_setup: no record made
-
-
-def test_study_validation_names_the_field():
-    base = {"name": "v", "mooring": "tlp", "water_depth": 200.0, "hs": 6.0,
-            "line_tension_t": (100.0, 1400.0)}
-    cases = {
-        "radius": {"radius": (22.0, 4.0)}, "draft": {"draft": (2.0, 250.0)},
-        "line_tension_t": {"line_tension_t": (-1.0, 5.0)}, "mooring": {"mooring": "spar"},
-        "spectrum": {"spectrum": "nope"}, "tp": {"spectrum": "jonswap"},
-        "pop_size": {"pop_size": 3}, "generations": {"generations": 0},
-        "water_depth": {"water_depth": -5.0}, "hs": {"hs": float("nan")},
-        "name": {"name": "a b"}, "omega": {"omega": [1.0, 0.5]},
-        "criteria": {"criteria": {"nonsense": 1}},
-    }
-    for field, change in cases.items():
-        with pytest.raises(ValueError, match=f"^{field}: ") as info:
-            Study(**{**base, **change})
-        assert "\n" not in str(info.value)
-    study = Study(**base)
-    assert Study.from_dict(study.to_dict()) == study
-    assert study.replace(pop_size=8).pop_size == 8

@@ -30,7 +30,7 @@ import real_runs
 
 from fowt_mdo import cli
 from fowt_mdo.recorders import read_metadata, read_run
-from fowt_mdo.recorders.hdf5_recorder import PAUSE_ENV
+from fowt_mdo.recorders.atomic import PAUSE_ENV
 
 RUN_PROBLEM = Path(sys.executable).with_name("run_problem")
 GENERATIONS = 6

@@ -1,11 +1,13 @@
-"""Matched eigenfunction backend for the truncated cylinder (fowt_mdo.physics.hydrodynamics.analytic).
+"""Matched eigenfunction backend for the truncated cylinder (fowt_mdo.physics.hydrodynamics).
 
 Order: the building blocks against scipy (dispersion roots, Bessel ratios, Gegenbauer
 transforms); analytic limits (long waves); identities that an error of sign or factor
 breaks (Haskind-Newman relation in finite depth, symmetry of A and B, rotation of surge and
-pitch into sway and roll); the series convergence stated in the module docstring; the
-independent heave code OpenFLASH (optional); the stored Capytaine reference data; bad input;
-the batched solver (analytic_batch) against the single-hull one.
+pitch into sway and roll); the series convergence stated in ``series``; the independent heave
+code OpenFLASH (optional); the stored Capytaine reference data; bad input; the product's
+batched solver (analytic_batch) against the single-hull formulation
+(``tests/oracles/cylinder_single_hull.py``); its compiled kernels against their numpy
+formulations (``tests/oracles/hydro_numpy.py``).
 """
 
 from __future__ import annotations
@@ -16,21 +18,26 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from oracles import cylinder_single_hull as single
+from oracles import hydro_numpy
+from oracles import modes_scipy as modes
 from scipy import special
 from ulp_twin import ulp_twin
 
 from fowt_mdo.constants import RHO_WATER, G, default_omega
 from fowt_mdo.physics.hydrodynamics import (
-    analytic,
     analytic_batch,
     batch_coefficients,
     bessel_batch,
+    bessel_tables,
     cylinder_coefficients,
     edge,
-    eigen,
     inner_batch,
+    series,
+    series_kernels,
 )
-from fowt_mdo.physics.hydrodynamics.eigen import evanescent_wavenumbers, propagating_wavenumber
+from fowt_mdo.physics.hydrodynamics.eigen import evanescent_wavenumbers
+from fowt_mdo.physics.waves import dispersion_root
 
 DATA = Path(__file__).resolve().parent / "data"
 #: hulls spanning the study: barge, worked example, spar, shallow site
@@ -41,12 +48,14 @@ CAPYTAINE_RTOL = 0.02
 
 
 def solve(hull, omega=OMEGA, **kw):
-    return analytic.solve(*hull, omega, rho=RHO_WATER, g=G, **kw)
+    """The product's solver for one hull (a batch of one)."""
+    a, b, x = analytic_batch.solve_batch(*hull, omega, rho=RHO_WATER, g=G, **kw)
+    return a[0], b[0], x[0]
 
 
 def group_velocity(omega, depth):
     """``c_g = (w / 2k)(1 + 2kh / sinh 2kh)`` [m/s]."""
-    k = propagating_wavenumber(omega**2 / G, depth)
+    k = dispersion_root(omega**2 / G, depth)
     return omega / (2.0 * k) * (1.0 + 2.0 * k * depth / np.sinh(2.0 * k * depth)), k
 
 
@@ -59,7 +68,7 @@ def results():
 @pytest.mark.parametrize("depth", [30.0, 60.0, 200.0, 300.0])
 def test_dispersion_roots_solve_their_equations_in_their_brackets(depth):
     nu = np.geomspace(0.01, 5.0, 200) ** 2 / G
-    k0 = propagating_wavenumber(nu, depth)
+    k0 = dispersion_root(nu, depth)
     assert np.allclose(k0 * np.tanh(k0 * depth), nu, rtol=1e-13, atol=0)
     kn = evanescent_wavenumbers(nu, depth, 500)
     n = np.arange(1, 501)
@@ -70,16 +79,21 @@ def test_dispersion_roots_solve_their_equations_in_their_brackets(depth):
 
 
 def test_bessel_ratios_match_scipy():
-    x = np.geomspace(1e-3, 2e3, 400)
-    assert np.allclose(eigen.k1_over_k0(x), special.k1e(x) / special.k0e(x), rtol=1e-11)
-    assert np.allclose(eigen.i1_over_i0(x), special.i1e(x) / special.i0e(x), rtol=1e-11)
-    xh = x[x < 50]
-    dlog = xh * (special.jvp(1, xh) - 1j * special.yvp(1, xh)) / special.hankel2(1, xh)
-    assert np.allclose(eigen.hankel_log_derivative(1, xh), dlog, rtol=1e-10)
+    """The product's (compiled) ratios and the oracle's, against scipy's definitions."""
+    x = np.geomspace(1e-5, 2e3, 400)
+    for k1_k0, i1_i0 in ((bessel_batch.k1_over_k0, bessel_batch.i1_over_i0),
+                         (modes.k1_over_k0, modes.i1_over_i0)):
+        assert np.allclose(k1_k0(x), special.k1e(x) / special.k0e(x), rtol=1e-11)
+        assert np.allclose(i1_i0(x), special.i1e(x) / special.i0e(x), rtol=1e-11)
+    xh = x[(x < 50) & (x > 1e-3)]
+    for m in (0, 1):
+        dlog = xh * (special.jvp(m, xh) - 1j * special.yvp(m, xh)) / special.hankel2(m, xh)
+        assert np.allclose(bessel_batch.outgoing_wave_functions(xh)[2][m], dlog, rtol=1e-10)
+        assert np.allclose(modes.hankel_log_derivative(m, xh), dlog, rtol=1e-10)
 
 
 def test_gegenbauer_transforms_match_quadrature_and_scipy():
-    counts = analytic.N_EDGE
+    counts = series.N_EDGE
     lam, p = edge.family_orders(counts)
     # closed form against direct Gauss-Gegenbauer quadrature of the defining integral
     for x in (0.3, 5.0, 11.9, 12.1, 30.0):
@@ -105,7 +119,7 @@ def test_long_wave_limits(hull):
     a, d, h = hull
     w = np.array([0.002, 0.005])
     A, B, X = solve(hull, w)
-    k = propagating_wavenumber(w**2 / G, h)
+    k = dispersion_root(w**2 / G, h)
     assert np.allclose(X[:, 2] / (RHO_WATER * G * np.pi * a * a), 1.0, atol=2e-4)
     assert np.allclose(B[:, 2, 2] / (RHO_WATER * np.pi**2 * a**4 * w / (4 * h)), 1.0, atol=5e-4)
     taylor = 1j * G * k * (RHO_WATER * np.pi * a * a * d + A[:, 0, 0])
@@ -160,19 +174,21 @@ def test_symmetry_and_rotation_into_sway_roll(results, hull):
 
 
 def test_public_interface_returns_the_same_numbers():
+    """One hull is a batch of one."""
     c = cylinder_coefficients(10.0, 29.125, 200.0, OMEGA[:5])
-    A, B, X = solve((10.0, 29.125, 200.0), OMEGA[:5])
+    A, B, X = analytic_batch.solve_batch(10.0, 29.125, 200.0, OMEGA[:5], rho=RHO_WATER, g=G)
     assert c.added_mass.shape == (5, 6, 6) and c.excitation_force.shape == (5, 6)
-    assert np.array_equal(c.added_mass, A) and np.array_equal(c.excitation_force, X)
+    assert np.array_equal(c.added_mass, A[0]) and np.array_equal(c.radiation_damping, B[0])
+    assert np.array_equal(c.excitation_force, X[0])
 
 
 # ----------------------------------------------------------------------- convergence
 @pytest.mark.parametrize("hull", [HULLS[0], HULLS[2]])
 def test_doubling_the_series_changes_results_by_less_than_0p1_percent(results, hull):
     base = results[hull]
-    doubled = solve(hull, n_series=2 * analytic.N_SERIES, n_modes=2 * analytic.N_MODES,
-                    n_tail_nodes=analytic.N_TAIL_NODES + 2)
-    richer_basis = solve(hull, n_edge=(analytic.N_EDGE[0] + 2, analytic.N_EDGE[1] + 1))
+    doubled = solve(hull, n_series=2 * series.N_SERIES, n_modes=2 * series.N_MODES,
+                    n_tail_nodes=series.N_TAIL_NODES + 2)
+    richer_basis = solve(hull, n_edge=(series.N_EDGE[0] + 2, series.N_EDGE[1] + 1))
     for other in (doubled, richer_basis):
         for m0, m1 in zip(base, other):
             for idx in np.ndindex(m0.shape[1:]):
@@ -195,9 +211,9 @@ def test_heave_against_openflash():
                                               NMK=[100, 100], heaving_map=[True], body_map=[0])
     problem = of.MEEMProblem(geo)
     engine = of.MEEMEngine([problem])
-    A, B, _ = analytic.solve(a, d, h, w, rho=RHO_WATER, g=multi_constants.g)
+    A, B, _ = single.solve(a, d, h, w, rho=RHO_WATER, g=multi_constants.g)
     for i, wi in enumerate(w):
-        m0 = propagating_wavenumber(np.array([wi * wi / multi_constants.g]), h)[0]
+        m0 = dispersion_root(np.array([wi * wi / multi_constants.g]), h)[0]
         sol = engine.solve_linear_system_multi(problem, m0)
         res = engine.compute_hydrodynamic_coefficients(problem, sol, m0, rho=RHO_WATER)[0]
         assert res["real"] == pytest.approx(A[i, 2, 2], rel=0.01)
@@ -240,7 +256,8 @@ def capytaine_errors(path):
     rho = float(ref["rho"].iloc[0]) if "rho" in ref else RHO_WATER
     g = float(ref["g"].iloc[0]) if "g" in ref else G
     w = ref["omega"].to_numpy(float)
-    A, B, X = analytic.solve(*hull, w, rho=rho, g=g)
+    c = cylinder_coefficients(*hull, w, rho=rho, g=g)
+    A, B, X = c.added_mass, c.radiation_damping, c.excitation_force
     errors = {}
     for name in COMPARED:
         if name.startswith("X"):
@@ -289,7 +306,7 @@ def test_bad_input_raises_value_error_naming_the_argument(name, value):
 # ---------------------------------------------------------------------- batched solver
 #: batched against single-hull solver, per coefficient: max over the band of the difference
 #: over the coefficient's largest value. Not ~1e-10: the Galerkin systems have condition
-#: numbers ~1e12, and ``solve`` itself moves by up to ~8e-9 (depth 200 m; ~1e-11 at 60 m)
+#: numbers ~1e12, and either solver moves by up to ~8e-9 (depth 200 m; ~1e-11 at 60 m)
 #: when the radius or draft changes by one ulp. Measured on 120 random hulls: worst 8e-9,
 #: median ratio to that 1-ulp sensitivity 1.1.
 BATCH_RTOL = 3e-8
@@ -300,10 +317,11 @@ EDGE_CASES = [(HULLS, np.array([0.002, 0.005])),
 
 
 def batch_deviation(hulls, omega, batch):
-    """Largest relative deviation of every hull's batched coefficients from ``solve``."""
+    """Largest relative deviation of every hull's batched coefficients from the single-hull
+    formulation."""
     worst = []
     for i, hull in enumerate(hulls):
-        ref = solve(hull, omega)
+        ref = single.solve(*hull, omega, rho=RHO_WATER, g=G)
         dev = 0.0
         for r, b in zip(ref, (m[i] for m in batch)):
             scale = np.abs(r).max(axis=0)
@@ -321,29 +339,32 @@ def random_hulls(n, seed):
 
 
 def test_batch_kernels_match_the_reference_functions():
-    counts = analytic.N_EDGE
+    """The batched formulation of the edge transforms (the numpy oracle of the kernels) and
+    the product's cosh transform and ratios against the definitions (edge, scipy)."""
+    counts = series.N_EDGE
     x = np.concatenate([np.geomspace(1e-3, 12.0, 2000), np.linspace(12.0, 60.0, 2000),
                         np.geomspace(60.0, 3e3, 2000)])
     ref = edge.cosine_transform(x, counts).T
     got = np.empty_like(ref)
-    bessel_batch.cosine_transform(x, counts, (np.sin(x), np.cos(x)), 1.0 / x,
-                                  bessel_batch.hankel_amplitudes(x), np.ones_like(x), got)
+    hydro_numpy.cosine_transform(x, counts, (np.sin(x), np.cos(x)), 1.0 / x,
+                                 hydro_numpy.hankel_amplitudes(x), np.ones_like(x), got)
     # power series near x = 12 cancel to ~1e-12 of their terms; elsewhere rounding
     for band, tol in (((0.0, 12.0), 3e-12), ((12.0, 1e9), 1e-13)):
         sel = (x >= band[0]) & (x < band[1])
         assert np.all(np.abs(got - ref)[:, sel] <= tol * np.abs(ref[:, sel]).max(axis=1, keepdims=True))
     x_ref = 1.3 * x[x < 500]
-    ref = edge.cosh_transform(x[x < 500], x_ref, counts).T
+    ref = modes.cosh_transform(x[x < 500], x_ref, counts).T
     assert np.allclose(bessel_batch.cosh_transform(x[x < 500], x_ref, counts), ref, rtol=1e-12, atol=0)
     xx = np.geomspace(1e-5, 3e3, 20000).reshape(100, 200)
-    assert np.allclose(bessel_batch.k1_over_k0(xx), eigen.k1_over_k0(xx.ravel()).reshape(xx.shape),
-                       rtol=1e-14, atol=0)
-    assert np.allclose(bessel_batch.i1_over_i0(xx), eigen.i1_over_i0(xx.ravel()).reshape(xx.shape),
-                       rtol=1e-14, atol=0)
+    for ratios in (bessel_batch, hydro_numpy):
+        assert np.allclose(ratios.k1_over_k0(xx), modes.k1_over_k0(xx.ravel()).reshape(xx.shape),
+                           rtol=1e-14, atol=0)
+        assert np.allclose(ratios.i1_over_i0(xx), modes.i1_over_i0(xx.ravel()).reshape(xx.shape),
+                           rtol=1e-14, atol=0)
     xh = x[x < 200]
     _, _, dlog = bessel_batch.outgoing_wave_functions(xh)
     for m in (0, 1):
-        assert np.allclose(dlog[m], eigen.hankel_log_derivative(m, xh), rtol=1e-13, atol=0)
+        assert np.allclose(dlog[m], modes.hankel_log_derivative(m, xh), rtol=1e-13, atol=0)
 
 
 def test_batched_solver_equals_single_hull_solver():
@@ -401,22 +422,21 @@ def test_batch_coefficients_uses_the_batched_solver_and_keeps_validation():
             assert np.all(np.abs(got - ref) <= BATCH_RTOL * np.abs(ref).max(axis=0))
 
 
-@pytest.mark.skipif(analytic_batch.kernels is None, reason="numba not installed")
 def test_compiled_section_grams_equal_the_numpy_path():
-    """The numba kernel (analytic_batch._section_grams) against the numpy blocks, every
+    """The numba kernel (analytic_batch.section_grams) against the numpy blocks, every
     section at both depths, extreme hulls and one below the fitted K_1/K_0 octaves (radius
     1e-5 of the depth: scipy's ratios passed in): the same sums to rounding (measured 1.6e-15
     of each matrix's largest entry, the far tail's 592-mode sums)."""
     nu = np.linspace(0.05, 4.0, 80) ** 2 / G
     for h, hulls in ((200.0, [(22.0, 4.0), (4.5, 50.0), (4.0, 2.0), (22.0, 50.0), (0.002, 5.0)]),
                      (60.0, [(22.0, 2.0), (10.0, 20.0), (4.0, 50.0)])):
-        opts = analytic.series_options(nu.max(), h)
-        tab = analytic_batch._depth_tables(nu, h, opts)
+        opts = series.series_options(nu.max(), h)
+        tab = series.depth_tables(nu, h, opts)
         a, s = np.array(hulls).T
         s = h - s
         for i, sec in enumerate(tab.sections):
-            got = analytic_batch._section_grams(tab, sec, a, s, tail=i == 2)
-            ref = analytic_batch._section_grams_numpy(tab, sec, a, s, tail=i == 2)
+            got = analytic_batch.section_grams(tab, sec, a, s, tail=i == 2)
+            ref = hydro_numpy.section_grams(tab, sec, a, s, tail=i == 2)
             for g, r in zip(got, ref):
                 scale = np.abs(r).max(axis=(-1, -2), keepdims=True)
                 assert np.all(np.abs(g - r) <= 1e-14 * scale)
@@ -471,14 +491,22 @@ def _within(got, ref, bound, axis=None):
     return bool(np.all(np.abs(got - ref) <= bound * np.finfo(float).eps * scale))
 
 
-def _numpy_references(seed):
-    """(bessel_batch, inner_batch) as they are, and (with ``seed``) their numpy code with
+def _numpy_reference(seed):
+    """The numpy oracle of the kernels as it is, and (with ``seed``) its code and edge's with
     every transcendental and ``**`` one ulp off (:func:`ulp_twin.ulp_twin`)."""
     if seed is None:
-        return bessel_batch, inner_batch
-    edge_twin = ulp_twin(edge, seed)
-    bessel_twin = ulp_twin(bessel_batch, seed + 1, edge=edge_twin)
-    return bessel_twin, ulp_twin(inner_batch, seed + 2, edge=edge_twin, bessel_batch=bessel_twin)
+        return hydro_numpy
+    return ulp_twin(hydro_numpy, seed + 1, edge=ulp_twin(edge, seed))
+
+
+def _compiled_series_transform(x, counts, scale):
+    """:func:`.series_kernels.series_transform` of 1-D ``0 < x < 12`` (the kernel's entry)."""
+    table, lams, n_per, two_pow = bessel_tables.series_constants(counts, edge._N_SERIES)
+    out = np.empty((sum(counts), x.size))
+    series_kernels.series_transform(np.ascontiguousarray(x, dtype=float), table, lams, n_per,
+                                    two_pow, edge._family_constants(counts)[2],
+                                    np.ascontiguousarray(scale, dtype=float), out)
+    return out
 
 
 @pytest.mark.parametrize("seed", [None, 0, 1])
@@ -486,27 +514,27 @@ def test_compiled_series_ratios_and_inner_vectors_match_numpy(seed):
     """series_kernels (power series of J and I, asymptotic I e^-x), kernels.bessel_ratio and
     kernels.inner_vectors against the numpy operations they repeat (``seed``: numpy one ulp
     off, as another CPU's libm may be)."""
-    bessel_ref, inner_ref = _numpy_references(seed)
+    ref = _numpy_reference(seed)
     rng = np.random.default_rng(3)
     with np.errstate(all="ignore"):
-        for counts in (analytic.N_EDGE, (3, 3), (1, 1), (2, 1)):
+        for counts in (series.N_EDGE, (3, 3), (1, 1), (2, 1)):
             x = np.concatenate([rng.uniform(0.0, 12.0, 3000), np.geomspace(1e-6, 12.0, 500)])
             scale = rng.uniform(0.1, 10.0, x.size)
-            assert _within(bessel_batch.series_transform(x, counts, scale),
-                           bessel_ref._series_transform_numpy(x, counts, scale), SERIES_BOUND, 0)
+            assert _within(_compiled_series_transform(x, counts, scale),
+                           ref.series_transform(x, counts, scale), SERIES_BOUND, 0)
             x = np.concatenate([rng.uniform(0.0, 60.0, 3000), np.geomspace(1e-6, 500.0, 500)])
             x_ref = x * rng.uniform(1.0, 3.0, x.size)
             assert _within(bessel_batch.cosh_transform(x, x_ref, counts),
-                           bessel_ref.cosh_transform(x, x_ref, counts, compiled=False), COSH_BOUND)
+                           ref.cosh_transform(x, x_ref, counts), COSH_BOUND)
         xx = np.geomspace(1e-5, 3e3, 20000).reshape(100, 200)
-        assert _within(bessel_batch.i1_over_i0_compiled(xx), bessel_ref.i1_over_i0(xx), RATIO_BOUND)
+        assert _within(bessel_batch.i1_over_i0(xx), ref.i1_over_i0(xx), RATIO_BOUND)
         nu = np.linspace(0.05, 4.0, 80) ** 2 / G
         for h in (200.0, 60.0):
-            opts = analytic.series_options(nu.max(), h)
-            tab = analytic_batch._depth_tables(nu, h, opts)
+            opts = series.series_options(nu.max(), h)
+            tab = series.depth_tables(nu, h, opts)
             a = np.array([22.0, 4.5, 4.0, 10.0])
             s = h - np.array([4.0, 50.0, 2.0, 20.0])
-            for (gram, e0), (gram_ref, e0_ref) in zip(analytic_batch._inner_grams(tab, a, s),
-                                                      inner_ref._inner_grams_numpy(tab, a, s)):
+            for (gram, e0), (gram_ref, e0_ref) in zip(inner_batch.inner_grams(tab, a, s),
+                                                      ref.inner_grams(tab, a, s)):
                 assert _within(gram, gram_ref, GRAM_BOUND, (-1, -2))
                 assert _within(e0, e0_ref, E0_BOUND, -1)

@@ -16,7 +16,8 @@ import pandas as pd
 import pytest
 
 from fowt_mdo.constants import RHO_WATER, G
-from fowt_mdo.physics.hydrodynamics import bem, bem_cache, cylinder_coefficients
+from fowt_mdo.physics.hydrodynamics import bem, bem_cache, bem_mesh, cylinder_coefficients
+from fowt_mdo.physics.waves import wavenumber
 
 DATA = Path(__file__).resolve().parent / "data"
 REFERENCE_HULLS = {"barge": (22.0, 4.0, 200.0), "example": (10.0, 29.125, 200.0),
@@ -29,7 +30,7 @@ OMEGA = np.array([0.05, 0.5, 1.0, 1.5])
 
 def group_velocity(omega, depth):
     """Group velocity ``(w/2k)(1 + 2kh/sinh 2kh)`` of finite-depth waves [m/s]."""
-    kh = bem.wavenumber_depth(omega, depth, G)
+    kh = wavenumber(omega, depth, G) * depth
     return omega / (2.0 * kh / depth) * (1.0 + 2.0 * kh / np.sinh(2.0 * kh))
 
 
@@ -39,7 +40,7 @@ def haskind_damping(omega, depth, x_i, x_j, m):
     ``B_ij = k/(8 pi rho g c_g) int Re(X_i X_j^*) d beta`` with ``X(beta) = X(0) cos(m beta)``:
     ``int = 2 pi`` for m = 0 (heave), ``pi`` for m = 1 (surge, pitch).
     """
-    k = bem.wavenumber_depth(omega, depth, G) / depth
+    k = wavenumber(omega, depth, G)
     angular = 2.0 * np.pi if m == 0 else np.pi
     return k * angular * np.real(x_i * np.conj(x_j)) / (8 * np.pi * RHO_WATER * G
                                                         * group_velocity(omega, depth))
@@ -127,7 +128,7 @@ def test_froude_krylov_convention():
         fk = froude_krylov_force(problem)
     mesh = body.mesh
     c, n, area = mesh.faces_centers, mesh.faces_normals, mesh.faces_areas
-    k = bem.wavenumber_depth(w, h, G) / h
+    k = wavenumber(w, h, G)
     p = RHO_WATER * G * np.cosh(k * (c[:, 2] + h)) / np.cosh(k * h) * np.exp(-1j * k * c[:, 0])
     moments = np.cross(c, n)  # rotations about (0, 0, 0)
     generalised = np.concatenate([n, moments], axis=1)
@@ -148,10 +149,10 @@ def test_errors_speak_the_users_language():
 def test_presets_documented_panel_counts():
     """The presets give the documented panel counts on the worked example hull."""
     r, d, _ = EXAMPLE
-    counts = {name: bem.mesh_layout(radius=r, draft=d, resolution=name)
-              for name in bem.RESOLUTIONS}
-    assert [counts[n]["hull_panels"] for n in bem.RESOLUTIONS] == [760, 7128, 13984, 27300]
-    assert [counts[n]["lid_panels"] for n in bem.RESOLUTIONS] == [160, 1716, 3496, 6760]
+    counts = {name: bem_mesh.mesh_layout(radius=r, draft=d, resolution=name)
+              for name in bem_mesh.RESOLUTIONS}
+    assert [counts[n]["hull_panels"] for n in bem_mesh.RESOLUTIONS] == [760, 7128, 13984, 27300]
+    assert [counts[n]["lid_panels"] for n in bem_mesh.RESOLUTIONS] == [160, 1716, 3496, 6760]
 
 
 # --- (b) cache ---------------------------------------------------------------------------

@@ -9,8 +9,8 @@ against one-by-one, and mixed batches of valid and invalid designs.
 
 Tolerance of numpy against moorpy: ``1e-6`` of the largest entry of each design's block
 of one unit (forces, moments; the four 3x3 blocks of the stiffness; tensions; the
-translational and rotational columns of dT/dxi); lengths ``1e-8``, ``f3`` ``1e-7``
-(MoorPy's length iteration stops at ``ln T`` within ``1e-9``).
+translational and rotational columns of dT/dxi); lengths and ``f3`` ``1e-10`` (the same
+length iteration on both engines, to ``ln T`` within ``1e-9``; measured ~2e-11).
 """
 
 from __future__ import annotations
@@ -36,6 +36,7 @@ from fowt_mdo.constants import (
 from fowt_mdo.physics.mooring import batch as mooring_batch
 from fowt_mdo.physics.mooring import system as mooring
 from fowt_mdo.physics.mooring.lines import hanging_length
+from fowt_mdo.physics.rigid_body import euler_rate_matrix
 
 #: one representative design per class: (radius, draft, depth, pretension [t], angle)
 DESIGNS = {
@@ -185,7 +186,7 @@ def test_force_and_stiffness_equal_moorpy_body(kind, solver):
         line.staticSolve(tol=1e-10)
     f_mp = body.getForces(lines_only=True, all_DOFs=True)
     e_map = np.eye(6)
-    e_map[3:, 3:] = mooring._euler_rate_matrix(*xi[3:])
+    e_map[3:, 3:] = euler_rate_matrix(*xi[3:])
     k_mp = body.getStiffnessA(lines_only=True, all_DOFs=True) @ e_map
     a = mooring.at_offset(kind, offset=xi, line_solver=solver, **geo)
     np.testing.assert_allclose(a["force"][0], f_mp, rtol=1e-7, atol=1e-3)
@@ -388,8 +389,8 @@ def test_numpy_and_moorpy_line_solvers_agree(kind, where):
     des, xi = _random_designs(kind, 12, seed=MOORING_TYPES.index(kind))
     z = {s: mooring.zero_offset(kind, **des, line_solver=s) for s in SOLVERS}
     assert z["numpy"]["reason"] == z["moorpy"]["reason"] and z["moorpy"]["ok"].all()
-    np.testing.assert_allclose(z["numpy"]["line_length"], z["moorpy"]["line_length"], rtol=1e-8)
-    np.testing.assert_allclose(z["numpy"]["f3"], z["moorpy"]["f3"], rtol=1e-7)
+    np.testing.assert_allclose(z["numpy"]["line_length"], z["moorpy"]["line_length"], rtol=1e-10)
+    np.testing.assert_allclose(z["numpy"]["f3"], z["moorpy"]["f3"], rtol=1e-10)
     xi = xi if where == "offset" else np.zeros_like(xi)
     a = {s: mooring.at_offset(kind, **_geometry(des), line_length=z["moorpy"]["line_length"],
                               offset=xi, line_solver=s) for s in SOLVERS}

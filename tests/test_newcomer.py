@@ -2,7 +2,7 @@
 
 First run compiling in silence, ``--resume`` on a mistyped folder, the Pareto table's number
 formats, the colour of the Pareto views and a run with nothing acceptable, ``read_run``'s
-units, ``fowt-evaluate``'s success line, line numbers and ``--help``, ``validate``'s summary
+units, ``fowt-evaluate``'s success line, line numbers and ``--help``, ``fowt-thesis``'s summary
 and ``--out``, and a study beyond the model's range.
 """
 
@@ -22,8 +22,7 @@ import real_runs
 
 from fowt_mdo import cli
 from fowt_mdo.recorders import read_run
-from fowt_mdo.study import evaluate, report
-from fowt_mdo.study import thesis_comparison as validate
+from fowt_mdo.study import evaluate, report, thesis_comparison
 from fowt_mdo.study.model import COMPILING, announce_compilation
 
 REPO = Path(__file__).resolve().parents[1]
@@ -276,10 +275,10 @@ def test_evaluate_usage_errors_are_one_line(tmp_path, capsys):
     assert "--workers" in _one_error_line(capsys, "error: ")
 
 
-# ------------------------------------------------------------- validate
-def test_validate_prints_a_summary_and_writes_nothing_unasked(tmp_path, monkeypatch, capsys):
+# ------------------------------------------------------------- fowt-thesis
+def test_thesis_comparison_prints_a_summary_and_writes_nothing_unasked(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    assert validate.main([]) == 0
+    assert thesis_comparison.main([]) == 0
     lines = capsys.readouterr().out.strip().splitlines()
     assert 3 <= len(lines) <= 8 and lines[0].startswith("thesis beside ours: 7 named designs")
     assert any(ln.strip().startswith("worked example: steel mass +0.1 %") for ln in lines)
@@ -287,15 +286,15 @@ def test_validate_prints_a_summary_and_writes_nothing_unasked(tmp_path, monkeypa
     assert list(tmp_path.iterdir()) == []
 
 
-def test_validate_full_table_and_csv_on_request(tmp_path, capsys):
+def test_thesis_comparison_full_table_and_csv_on_request(tmp_path, capsys):
     out = tmp_path / "v.csv"
-    assert validate.main(["--full", "--out", str(out)]) == 0
+    assert thesis_comparison.main(["--full", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     table = pd.read_csv(out)
     assert list(table.columns) == ["design", "quantity", "thesis", "ours", "diff_pct"]
     assert len(text.splitlines()) > len(table)  # the summary, then every row
     assert text.strip().splitlines()[-1] == f"wrote {out}"
-    assert validate.main(["--out", str(tmp_path / "no" / "v.csv")]) == 2
+    assert thesis_comparison.main(["--out", str(tmp_path / "no" / "v.csv")]) == 2
     assert "cannot write" in _one_error_line(capsys, "error: ")
 
 
@@ -318,7 +317,7 @@ def test_a_study_beyond_the_models_range_is_refused_like_evaluate_does(tmp_path,
     assert not (tmp_path / "runs").exists()
     # the same words as fowt-evaluate for the same value (one implementation)
     row = dict(GOOD, water_depth_m=1e9) if key == "water_depth" else dict(GOOD, radius_m=150.0)
-    (err,) = evaluate.validate_rows(pd.DataFrame([row]))
+    (err,) = evaluate.check_rows(pd.DataFrame([row]))
     assert message.endswith(err.message)
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import real_runs
+import toy_problem
 from toy_problem import build_toy, run_toy
 
 from fowt_mdo import cli
@@ -77,6 +78,29 @@ def test_checkpoint_refuses_another_problem(tmp_path):
         prob.run_driver()
 
 
+def test_checkpoint_written_before_the_layers_resumes(tmp_path, monkeypatch):
+    """A record whose checkpoint names the problem class where it lived before the package
+    was layered (``fowt_mdo.driver._ModelProblem``) resumes to the uninterrupted run."""
+    import pickle
+    import types
+
+    from fowt_mdo.optimise import nsga2
+
+    run_toy(tmp_path / "long.h5", generations=4)
+    run_toy(tmp_path / "old.h5", generations=2)
+    algorithm = pickle.loads(load_checkpoint(tmp_path / "old.h5"))
+    old_home = types.ModuleType("fowt_mdo.driver")
+    old_home._ModelProblem = nsga2._ModelProblem
+    with monkeypatch.context() as mp:   # pickle it as the old layout did
+        mp.setitem(sys.modules, "fowt_mdo.driver", old_home)
+        mp.setattr(nsga2._ModelProblem, "__module__", "fowt_mdo.driver")
+        blob = pickle.dumps(algorithm)
+    assert b"fowt_mdo.driver" in blob and "fowt_mdo.driver" not in sys.modules
+    monkeypatch.setattr(toy_problem, "load_checkpoint", lambda record: blob)
+    run_toy(tmp_path / "old.h5", resume=True, generations=4)
+    _assert_same_run(read_run(tmp_path / "old.h5"), read_run(tmp_path / "long.h5"))
+
+
 def _wait_for(proc, predicate, timeout=120.0):
     start = time.monotonic()
     while not predicate():
@@ -100,7 +124,7 @@ def test_toy_sigkill_in_the_middle_of_a_write(tmp_path, toy_reference):
     finally:
         proc.wait(timeout=60)
     assert proc.returncode == -signal.SIGKILL
-    # HDF5 appends the generation in memory (recorders/hdf5_recorder.py): nothing half
+    # HDF5 appends the generation in memory (recorders/atomic.py): nothing half
     # written reached the disk (the disk write is killed in tests/test_crash_safety.py)
     assert not Path(str(path) + ".tmp").exists()
     meta = read_metadata(path)  # the record itself is intact, at generation 2

@@ -244,3 +244,31 @@ def test_thesis_study_tiny(tmp_path):
         run_study(plan, tmp_path)
     again = run_study(plan, tmp_path, resume=True)  # everything there: only the report
     assert again["tasks"] == []
+
+
+def test_thesis_study_on_two_workers_gives_the_same_results(tmp_path, caplog):
+    """The tasks in the forked pool (fowt_mdo.study.workers) against one process: the same
+    counts, fronts, comparison and records, and the workers' progress all heard."""
+    import real_runs
+
+    from fowt_mdo.study.campaign import ThesisStudy, run_study
+    from fowt_mdo.study.campaign_cases import case_name
+
+    plan = ThesisStudy(pop_size=4, generations=2, workers=1, radii=(10.0,), n_volumes=2,
+                       cases=(("slack", 200.0, 6.0), ("tlp", 60.0, 6.0)))
+    run_study(plan, tmp_path / "one")
+    caplog.set_level("INFO", logger="fowt_mdo.study.campaign")
+    info = run_study(plan.replace(workers=2), tmp_path / "two")
+    assert sorted((t["kind"], t["case"]) for t in info["tasks"]) == sorted(
+        (kind, case) for kind, case, _ in plan.tasks())
+    for name in ("counts.csv", "hypervolume.csv", "thesis_comparison.csv"):
+        assert (tmp_path / "one" / name).read_text() == (tmp_path / "two" / name).read_text()
+    for case in plan.cases:
+        for kind in ("sweep", "nsga2"):
+            one, two = (real_runs.comparable(read_run(tmp_path / run / case_name(*case) / kind
+                                                      / "record.h5")) for run in ("one", "two"))
+            for a, b in zip(one, two):
+                pd.testing.assert_frame_equal(a, b)
+    total = sum(units for _, _, units in plan.tasks())
+    last = [r.getMessage() for r in caplog.records if "thesis study " in r.getMessage()][-1]
+    assert "100%" in last and f"evaluations {total}/{total}" in last and "tasks 5/5" in last

@@ -99,14 +99,14 @@ def _main(argv):
 
     class Pausing(HDF5Recorder):
         def _write_generation(self, f, cases, report):
-            _append(f["cases"], cases)  # half of the write ...
+            append_rows(f["cases"], cases)  # half of the write ...
             f.flush()
             print(f"writing {report.generation}", flush=True)
             time.sleep(0.5)  # ... the test kills here ...
             f["cases"].resize(int(f.attrs["n_cases"]), axis=0)  # (not reached if killed)
             super()._write_generation(f, cases, report)
 
-    from fowt_mdo.recorders.hdf5_recorder import _append
+    from fowt_mdo.recorders.schema import append_rows
 
     cls = Pausing if args.pause_in_commit else HDF5Recorder
     run_toy(args.record, resume=args.resume, recorder_cls=cls, generations=args.generations)

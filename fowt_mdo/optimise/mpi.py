@@ -9,9 +9,10 @@ ask/tell, holds the run-folder lock, records, commits the HDF5 record and prints
 1. rank 0 cuts the population's rows into N consecutive parts (``numpy.array_split``) and
    sends part r to rank r,
 2. every rank runs its part through its model, batched, with the driver's usual handling
-   of failing designs (:meth:`NSGA2Driver.evaluate_rows`), without recording,
+   of failing designs (:meth:`fowt_mdo.optimise.base.BatchedDriver.evaluate_rows`), without
+   recording,
 3. rank 0 gathers the runs, hands them to its recorders in case order
-   (:func:`record_run`) and tells pymoo.
+   (:meth:`fowt_mdo.optimise.base.BatchedDriver.record_run`) and tells pymoo.
 
 A design's figures do not depend on which designs share its batch, so the populations, the
 record and the Pareto set are those of the single-process run with the same seed, bit for
@@ -87,7 +88,7 @@ class Ranks:
         atexit.register(self.release)
 
     def evaluate(self, driver, x, ids) -> list:
-        """Evaluate the rows ``x`` (case numbers ``ids``) over all ranks.
+        """Evaluate the rows ``x`` (case ids ``ids``) over all ranks.
 
         Parameters
         ----------
@@ -96,7 +97,7 @@ class Ranks:
         x : numpy.ndarray
             ``(n, n_var)`` design vectors.
         ids : numpy.ndarray
-            Their case numbers.
+            Their case ids.
 
         Returns
         -------
@@ -159,7 +160,7 @@ def serve(driver) -> None:
     Parameters
     ----------
     driver : fowt_mdo.optimise.nsga2.NSGA2Driver
-        This rank's driver, its layout made (:meth:`NSGA2Driver.run` calls this).
+        This rank's driver, its layout made (``NSGA2Driver.run`` calls this).
     """
     comm = world()
     logger.debug("rank %d of %d: serving evaluations", comm.rank, comm.size)
@@ -176,37 +177,6 @@ def serve(driver) -> None:
             logger.debug("evaluation failed on rank %d", comm.rank, exc_info=True)
             reply = ["error", f"{type(err).__name__}: {err}".splitlines()[0]]
         comm.send((*reply, time.process_time() - cpu), dest=0, tag=_RESULT)
-
-
-def record_run(driver, run) -> None:
-    """Hand a model run made on another rank to ``driver``'s recorders.
-
-    The recorders see what they would have seen had the run been made on this rank: the
-    driver's variables by source name, and the driver's ``case_context`` of the run.
-
-    Parameters
-    ----------
-    driver : fowt_mdo.optimise.nsga2.NSGA2Driver
-    run : fowt_mdo.optimise.base.ModelRun
-    """
-    ctx = driver.case_context
-    ctx.case_ids, ctx.error, ctx.eval_seconds = run.ids, run.error, run.seconds
-    output = {driver._designvars[name]["source"]: val.ravel()
-              for name, val in run.desvars.items()}
-    if run.responses is not None:
-        for key, metas in (("f", driver._objs), ("c", driver._cons)):
-            for name, val in run.responses[key].items():
-                output[metas[name]["source"]] = val.ravel()
-    name = driver._get_name()
-    meta = driver._get_recorder_metadata(name)
-    meta.update(success=0 if run.error else 1, msg=run.error)
-    driver._recording_iter.push((name, driver.iter_count))
-    try:
-        driver._rec_mgr.record_iteration(driver, {"input": {}, "output": output,
-                                                  "residual": {}}, meta)
-    finally:
-        driver._recording_iter.pop()
-    driver.iter_count += 1
 
 
 def _receive(comm, source, tag):

@@ -8,9 +8,9 @@ solve the first of each; the copies are exact, so a batch gives the same numbers
 rows one by one.
 
 Only consecutive rows are compared: an elementwise comparison with the previous row costs
-one pass over the inputs, where sorting rows as ``np.unique(axis=0)`` does cost more than
-the RAOs it saved on the (n, n_w, 6, 6) hydrodynamic arrays (1.2 s against 0.1 s for
-1000 designs, measured). Rows with a NaN never match, so they are always solved.
+one pass over the inputs, where sorting rows as ``np.unique(axis=0)`` costs more than the
+RAOs it saves on the (n, n_w, 6, 6) hydrodynamic arrays (``benchmarks/history_physics.md``).
+Rows with a NaN never match, so they are always solved.
 """
 
 from __future__ import annotations

@@ -122,8 +122,8 @@ RANGE_LIMITS = {"water_depth": K.MAX_WATER_DEPTH, "radius": K.MAX_HULL_RADIUS}
 
 def range_error(name: str, value) -> str | None:
     """Why ``value`` [m] of input ``name`` (a key of :data:`RANGE_LIMITS`) is beyond the
-    model's range, or None: the one message of :mod:`fowt_mdo.study.evaluate` and
-    :class:`fowt_mdo.study.spec.Study`."""
+    model's range, or None: the one message of :mod:`fowt_mdo.study.evaluate`,
+    :class:`fowt_mdo.study.spec.Study` and :func:`.hydrodynamics.hull.check_hull`."""
     limit = RANGE_LIMITS[name]
     if float(value) > limit:
         return f"{float(value):g} m beyond the model's range (at most {limit:g} m)"
@@ -137,4 +137,5 @@ def invalid_input(*, radius, draft, depth, tension, hs) -> np.ndarray:
     bad = np.zeros(vals[0].shape, bool)
     for v in vals:
         bad |= ~np.isfinite(v) | (v <= 0.0)
-    return bad | (vals[1] >= vals[2]) | (vals[2] > K.MAX_WATER_DEPTH) | (vals[0] > K.MAX_HULL_RADIUS)
+    return (bad | (vals[1] >= vals[2]) | (vals[2] > RANGE_LIMITS["water_depth"])
+            | (vals[0] > RANGE_LIMITS["radius"]))

@@ -9,6 +9,10 @@ Hydrodynamics and Motion Control*, 2011, eq. 3.44)::
 
 with ``S(r) v = r x v``. For ``r_g = (0, 0, z_g)`` this gives ``M15 = m z_g``, ``M24 = -m z_g``
 and ``M55 = I_g,yy + m z_g^2`` (the parallel-axis term).
+
+Rotations by the Euler angles (roll, pitch, yaw) as MoorPy orders them,
+``R = Rz(yaw) Ry(pitch) Rx(roll)``, and the map ``E`` from the angles' rates to the angular
+velocity in global axes.
 """
 
 from __future__ import annotations
@@ -63,3 +67,27 @@ def combine(parts) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         cg = np.stack([total[..., 1, 5], -total[..., 0, 5], total[..., 0, 4]], axis=-1)
         cg = cg / np.where(m == 0.0, np.nan, m)[..., None]
     return m, cg, total
+
+
+def rotation_matrix(roll, pitch, yaw):
+    """``R = Rz(yaw) Ry(pitch) Rx(roll)`` (``moorpy.helpers.rotationMatrix``), (..., 3, 3)."""
+    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    out = np.empty(np.shape(cr * cp * cy) + (3, 3))
+    out[..., 0, 0], out[..., 0, 1], out[..., 0, 2] = cy * cp, cy * sp * sr - cr * sy, sy * sr + cy * cr * sp
+    out[..., 1, 0], out[..., 1, 1], out[..., 1, 2] = cp * sy, cy * cr + sy * sp * sr, cr * sy * sp - cy * sr
+    out[..., 2, 0], out[..., 2, 1], out[..., 2, 2] = -sp, cp * sr, cp * cr
+    return out
+
+
+def euler_rate_matrix(roll, pitch, yaw):
+    """``E``: angular velocity (global) = E @ d(roll, pitch, yaw)/dt for Rz(yaw)Ry(pitch)Rx(roll).
+
+    Broadcasts: scalars give (3, 3), (n,) angles (n, 3, 3); ``roll`` does not enter.
+    """
+    cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+    out = np.zeros(np.shape(cy * cp * np.asarray(roll, float)) + (3, 3))
+    out[..., 0, 0], out[..., 0, 1] = cy * cp, -sy
+    out[..., 1, 0], out[..., 1, 1] = sy * cp, cy
+    out[..., 2, 0], out[..., 2, 2] = -sp, 1.0
+    return out

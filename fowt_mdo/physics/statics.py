@@ -5,7 +5,7 @@ stay zero by symmetry). Residual, the net steady force on the hull::
 
     R(xi) = F_moor(xi) + F3 e_3 - C_hs xi + F_wind
 
-``F_moor`` is the nonlinear mooring force at the offset (from MoorPy), ``F3 e_3`` the net
+``F_moor`` is the nonlinear mooring force at the offset (:mod:`.mooring`), ``F3 e_3`` the net
 buoyancy minus weight (equal to the downward mooring force at zero offset by the ballast
 balance, so ``R(0) = F_wind``), ``C_hs`` the linear hydrostatic + gravity restoring, and
 ``F_wind = (T, 0, T z_hub)`` the thrust and its moment about the waterline. The Jacobian is

@@ -71,22 +71,29 @@ def spectrum(name, omega, *, hs, tp=None, gamma=JONSWAP_GAMMA, g=G):
     raise ValueError(f"spectrum must be one of {SPECTRA}, got {name!r}")
 
 
-def wavenumber(omega, depth, g=G):
-    """Real root k of the finite-depth dispersion relation ``omega^2 = g k tanh(k h)``.
+#: Newton iterations for the dispersion root: quadratic convergence from Eckart's start;
+#: 4 reach machine precision for omega 0.01-5 rad/s and depths 30-3000 m (tested)
+DISPERSION_NEWTON_STEPS = 5
 
-    Newton iteration from the deep/shallow-water blend of Fenton & McKee (1990),
-    converged to machine precision; shapes broadcast.
+
+def dispersion_root(nu, depth):
+    """Real root ``k`` [1/m] of ``k tanh(k h) = nu`` (``nu = omega^2 / g`` [1/m]); broadcasts.
+
+    Newton's method on ``f(x) = x tanh x - y`` (``x = k h``, ``y = nu h``) from Eckart's
+    approximation ``x = y / sqrt(tanh y)``, exact in both the shallow and the deep limit;
+    ``f`` is increasing and the iteration converges quadratically.
     """
+    y = np.asarray(nu, dtype=float) * depth
+    x = y / np.sqrt(np.tanh(y))
+    for _ in range(DISPERSION_NEWTON_STEPS):
+        t = np.tanh(x)
+        f = x * t - y
+        x = x - f / (t + x * (1.0 - t * t))
+    return x / depth
+
+
+def wavenumber(omega, depth, g=G):
+    """Real root k [1/m] of the finite-depth dispersion relation ``omega^2 = g k tanh(k h)``
+    (:func:`dispersion_root`); shapes broadcast."""
     w = np.asarray(omega, float)
-    h = np.asarray(depth, float)
-    k0 = w**2 / g
-    k = k0 / np.tanh((k0 * h) ** 0.75) ** (2.0 / 3.0)
-    for _ in range(30):
-        t = np.tanh(k * h)
-        f = g * k * t - w**2
-        df = g * t + g * k * h * (1.0 - t**2)
-        step = f / df
-        k = k - step
-        if np.all(np.abs(step) <= 1e-14 * np.abs(k)):
-            break
-    return k
+    return dispersion_root(w * w / g, np.asarray(depth, float))

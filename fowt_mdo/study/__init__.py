@@ -1,9 +1,16 @@
-"""Problem specification and the applications built on it: the :class:`Study` of a problem
-script (:mod:`.spec`), table evaluation with worker processes (:mod:`.evaluate`,
-:mod:`.workers`), the model builder (:mod:`.model`), the thesis's grid and sweeps
-(:mod:`.grid`, :mod:`.sweep`), the thesis campaign and its report (:mod:`.campaign`,
-:mod:`.campaign_report`, :mod:`.campaign_notes`), the comparison with the thesis
-(:mod:`.thesis_comparison`), the run's tables and plots (:mod:`.report`)."""
+"""The application layer: the problem specification and what is run from it.
+
+The :class:`Study` of a problem script (:mod:`.spec`) and the model builder (:mod:`.model`);
+what ``run_problem`` runs in a run folder (:mod:`.run`): NSGA-II, the thesis's grid
+(:mod:`.grid`, :mod:`.sweep`) or the ten-case thesis campaign (:mod:`.campaign`, its cases
+:mod:`.campaign_cases`, its report :mod:`.campaign_report` and :mod:`.campaign_notes`);
+table evaluation (:mod:`.evaluate`, ``fowt-evaluate``) and the comparison with the thesis
+(:mod:`.thesis_comparison`, ``fowt-thesis``); the run's tables and plots (:mod:`.report`),
+worker processes (:mod:`.workers`), logging and one-line errors (:mod:`.console`).
+
+May import the layers below (optimise, components, recorders, physics), never
+:mod:`fowt_mdo.cli`.
+"""
 
 from fowt_mdo.study.spec import Study
 

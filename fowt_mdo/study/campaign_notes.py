@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from fowt_mdo.study.campaign_cases import TENSION_BOUNDS_T, case_name
 from fowt_mdo.study.grid import LEVELS, SLACK_LEVEL_T, TAUT_LEVELS_T, TLP_FRACTIONS
-from fowt_mdo.study.report import report_table
+from fowt_mdo.study.report import markdown, report_table
 from fowt_mdo.study.sweep import reason_tally
 
 
@@ -132,8 +133,6 @@ def hv_preamble(scales: dict, reference, plan) -> str:
 
 def hv_notes(hv: pd.DataFrame, cases: dict | None = None) -> str:
     """Which fronts NSGA-II matched or beat, and why not where it did not."""
-    from fowt_mdo.study.campaign import TENSION_BOUNDS_T, case_name
-
     beat = hv[hv.hv_ratio >= 1.0].case.tolist()
     short = hv[hv.hv_ratio < 1.0].case.tolist()
     empty = hv[hv.sweep_front == 0].case.tolist()
@@ -199,13 +198,13 @@ def _catenary_shifts(tally: pd.DataFrame, *, top: int = 3) -> str:
             "its dynamic tension larger (the windward line breaks in the larger sea).")
 
 
-def validation_section(validation: pd.DataFrame) -> str:
+def comparison_section(comparison: pd.DataFrame) -> str:
     """One table per named design: quantity, thesis, ours, difference."""
     out = ["Our evaluation of each named design of `fowt_mdo/data/thesis_designs.csv` "
            "(`fowt_mdo.study.thesis_comparison`, system convention; the acceptability rows under both "
            "conventions). `diff %` = (ours - thesis) / thesis.", ""]
-    system = validation[validation.convention == "system"]
-    thesis = validation[validation.convention == "thesis"]
+    system = comparison[comparison.convention == "system"]
+    thesis = comparison[comparison.convention == "thesis"]
     for design, rows in system.groupby("design", sort=False):
         rows = rows.copy()
         acc = rows.quantity.str.startswith("acceptable")
@@ -217,14 +216,8 @@ def validation_section(validation: pd.DataFrame) -> str:
         stat = rows[~acc & ~rows.quantity.str.contains("_hs")].diff_pct.abs().median()
         dyn = rows[~acc & rows.quantity.str.contains("_hs")].diff_pct.abs().median()
         out += [f"### {design}", "", f"Median |diff|: {stat:.3g} % on the static quantities, "
-                f"{dyn:.3g} % on the dynamic ones.", "", _md(table), ""]
+                f"{dyn:.3g} % on the dynamic ones.", "", markdown(table), ""]
     return "\n".join(out)
-
-
-def _md(table):
-    from fowt_mdo.study.campaign_report import markdown
-
-    return markdown(table)
 
 
 def differences() -> str:

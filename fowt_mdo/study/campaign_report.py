@@ -1,7 +1,7 @@
 """The report of the ten-case thesis study: ``report.md``, ``counts.csv`` and figures.
 
 :func:`write_report` reads what :mod:`fowt_mdo.study.campaign` left in its run folder (per
-case a sweep and an NSGA-II record, and ``validation.csv``) and writes, beside them:
+case a sweep and an NSGA-II record, and ``thesis_comparison.csv``) and writes, beside them:
 
 - ``counts.csv``: per case, the thesis's designs, acceptable and Pareto counts
   (``fowt_mdo/data/thesis_counts.csv``, with their source) beside ours under both
@@ -26,9 +26,9 @@ import pandas as pd
 
 from fowt_mdo.optimise.pareto import HV_REFERENCE, HV_SCALES, OBJECTIVE_COLUMNS, hypervolume
 from fowt_mdo.physics.hydrostatics import CONVENTIONS
-from fowt_mdo.study import campaign_notes as study_notes
-from fowt_mdo.study.campaign import case_name, task_folder
-from fowt_mdo.study.report import plot_class_comparison, report_table
+from fowt_mdo.study import campaign_notes as notes
+from fowt_mdo.study.campaign_cases import COMPARISON_CSV, case_name, task_folder
+from fowt_mdo.study.report import markdown, plot_class_comparison, report_table
 from fowt_mdo.study.sweep import reason_tally
 
 _CLASS = {"tlp": "TLP", "slack": "slack", "taut": "taut"}
@@ -168,26 +168,6 @@ def _reasons(data: dict, convention: str) -> list:
     return list(data["sweep"].cases["reason"])
 
 
-def markdown(table: pd.DataFrame, *, index: bool = False, digits: int = 4) -> str:
-    """A GitHub markdown table (no extra dependency)."""
-    t = table.reset_index() if index else table
-    head = "| " + " | ".join(str(c) for c in t.columns) + " |"
-    rule = "|" + "|".join("---" for _ in t.columns) + "|"
-    body = ["| " + " | ".join(_cell(v, digits) for v in row) + " |"
-            for row in t.itertuples(index=False)]
-    return "\n".join([head, rule] + body)
-
-
-def _cell(value, digits) -> str:
-    if isinstance(value, (float, np.floating)):
-        if not np.isfinite(value):
-            return "–"
-        return f"{value:.{digits}g}" if abs(value) < 1e5 else f"{value:.3e}"
-    if value is None or (isinstance(value, str) and value == ""):
-        return ""
-    return str(value)
-
-
 def write_report(plan, run_dir, *, seconds: float, timings=()) -> Path:
     """Write ``report.md``, ``counts.csv``, ``hypervolume.csv`` and figures; return the path.
 
@@ -208,23 +188,23 @@ def write_report(plan, run_dir, *, seconds: float, timings=()) -> Path:
     hv = hypervolume_table(cases)
     hv.to_csv(run_dir / "hypervolume.csv", index=False)
     figures = plot_figures(run_dir, cases)
-    validation = pd.read_csv(run_dir / "validation.csv")
+    comparison = pd.read_csv(run_dir / COMPARISON_CSV)
     tally = catenary_60m(cases)
     sections = [
-        study_notes.header(plan, seconds),
+        notes.header(plan, seconds),
         "## Design counts, thesis beside ours\n\n" + markdown(counts.drop(columns="thesis_note"))
-        + "\n\n" + study_notes.counts_notes(counts, cases)
-        + "\n\n" + study_notes.large_differences(counts, cases)
+        + "\n\n" + notes.counts_notes(counts, cases)
+        + "\n\n" + notes.large_differences(counts, cases)
         + "\n\nExtremes of the acceptable designs (thesis convention) beside the thesis's "
         "text:\n\n" + markdown(extremes_table(cases)),
-        study_notes.class_comparison([f.name for f in figures if "class_" in f.name]),
-        "## NSGA-II against the sweep\n\n" + study_notes.hv_preamble(HV_SCALES, HV_REFERENCE, plan)
-        + "\n\n" + markdown(hv) + "\n\n" + study_notes.hv_notes(hv, cases),
-        "## 60 m catenaries\n\n" + study_notes.catenary_notes(counts, tally) + "\n\n"
+        notes.class_comparison([f.name for f in figures if "class_" in f.name]),
+        "## NSGA-II against the sweep\n\n" + notes.hv_preamble(HV_SCALES, HV_REFERENCE, plan)
+        + "\n\n" + markdown(hv) + "\n\n" + notes.hv_notes(hv, cases),
+        "## 60 m catenaries\n\n" + notes.catenary_notes(counts, tally) + "\n\n"
         + markdown(tally.rename_axis("reason"), index=True),
-        "## Named thesis designs, thesis beside ours\n\n" + study_notes.validation_section(validation),
-        study_notes.differences(),
-        study_notes.timing_section(seconds, timings),
+        "## Named thesis designs, thesis beside ours\n\n" + notes.comparison_section(comparison),
+        notes.differences(),
+        notes.timing_section(seconds, timings),
     ]
     path = run_dir / "report.md"
     path.write_text("\n\n".join(sections) + "\n")

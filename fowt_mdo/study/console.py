@@ -1,11 +1,11 @@
-"""What the command-line tools share: logging to the terminal and to ``run.log``, and
-one-line usage errors.
+"""What the command-line tools share: logging to the terminal and to ``run.log``, one-line
+usage errors and the clock of progress lines.
 
 ``run_problem`` (:mod:`fowt_mdo.cli`) logs progress at INFO to stderr (:func:`setup_logging`)
 and, while a run holds its folder, everything from the run machinery to ``run.log``
-(:func:`attach_log`). ``fowt-evaluate`` and ``python -m fowt_mdo.study.thesis_comparison`` log warnings
-only (:func:`log_to_terminal`). All three show the one line said when numba compiles the
-kernels (:data:`fowt_mdo.study.model.COMPILING`).
+(:func:`attach_log`). ``fowt-evaluate`` and ``fowt-thesis`` log warnings only
+(:func:`log_to_terminal`). All three show the one line said when numba compiles the kernels
+(:data:`fowt_mdo.study.model.COMPILING`).
 """
 
 from __future__ import annotations
@@ -18,6 +18,10 @@ import sys
 from pathlib import Path
 
 
+class UsageError(Exception):
+    """Bad input to ``run_problem``, said in one line: exit code 2, nothing overwritten."""
+
+
 class OneLineParser(argparse.ArgumentParser):
     """Command-line parser whose usage errors are one line (``error: ...``), exit 2."""
 
@@ -27,7 +31,7 @@ class OneLineParser(argparse.ArgumentParser):
 
 def log_to_terminal() -> None:
     """Warnings on stderr, one line each, and the notice of a first compilation
-    (``fowt-evaluate``, ``python -m fowt_mdo.study.thesis_comparison``)."""
+    (``fowt-evaluate``, ``fowt-thesis``)."""
     logging.basicConfig(level=logging.WARNING, format="%(message)s")
     logging.getLogger("fowt_mdo.study.model").setLevel(logging.INFO)
 
@@ -64,7 +68,7 @@ def _run_log_filter(record: logging.LogRecord) -> bool:
     return record.levelno >= logging.INFO or record.name.startswith(_DEBUG_LOGGERS)
 
 
-_DEBUG_LOGGERS = ("fowt_mdo.cli", "fowt_mdo.optimise.nsga2", "fowt_mdo.recorders", "fowt_mdo.study.spec")
+_DEBUG_LOGGERS = ("fowt_mdo.cli", "fowt_mdo.optimise", "fowt_mdo.recorders", "fowt_mdo.study.spec")
 
 
 class _RunLogHandler(logging.FileHandler):
@@ -95,3 +99,11 @@ def attach_log(run_dir: Path) -> logging.Handler:
     logging.getLogger("fowt_mdo").addHandler(handler)
     LOG_FILE[:] = [os.fspath(path)]
     return handler
+
+
+def clock(seconds: float) -> str:
+    """``h:mm:ss`` of a duration [s] in a progress line (``?`` when it is not known)."""
+    if seconds != seconds:  # NaN: no estimate yet
+        return "?"
+    seconds = round(seconds)
+    return f"{seconds // 3600}:{seconds % 3600 // 60:02d}:{seconds % 60:02d}"

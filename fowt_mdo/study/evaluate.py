@@ -59,7 +59,8 @@ OUTPUT_COLUMNS = (
 ) + tuple(f"margin_{c}" for c in criteria.CONSTRAINT_NAMES) + ("acceptable", "reason")
 #: designs per run_model: bounds the memory of the (n, n_w, 6, 6) hydrodynamic arrays
 BATCH_SIZE = 256
-#: set-up OpenMDAO problems kept for reuse (setup is about two thirds of one design's time)
+#: set-up OpenMDAO problems kept for reuse (setting a problem up costs more than running it
+#: on a few designs)
 PROBLEM_CACHE_SIZE = 8
 _TF = TONNE * G  # newtons per tonne-force
 
@@ -76,13 +77,13 @@ class RowError:
         return f"row {self.row}: {self.field}: {self.message}"
 
 
-def validate_rows(df: pd.DataFrame) -> list[RowError]:
+def check_rows(df: pd.DataFrame) -> list[RowError]:
     """One error per bad row (the first bad field found), in row order."""
-    return _validate(df, *_parsed(df))
+    return _check(df, *_parsed(df))
 
 
-def _validate(df, kinds, numbers):
-    suspect = np.flatnonzero(~_plainly_valid(df, kinds, numbers))
+def _check(df, kinds, numbers):
+    suspect = np.flatnonzero(~_plainly_good(df, kinds, numbers))
     errors = []
     if suspect.size == 0:
         return errors
@@ -106,7 +107,7 @@ def _plain_numbers(col) -> bool:
     return pd.api.types.is_numeric_dtype(col) and not pd.api.types.is_bool_dtype(col)
 
 
-def _plainly_valid(df, kinds, numbers):
+def _plainly_good(df, kinds, numbers):
     """Rows that pass every check of :func:`_row_error`, found column-wise; only numeric
     columns are trusted (elsewhere every row is checked one by one, which names the field)."""
     ok = np.isin(kinds, MOORING_TYPES)
@@ -242,7 +243,7 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
         raise ValueError(f"missing input column(s): {', '.join(missing)}")
     df = df.reset_index(drop=True)
     kinds, numbers = _parsed(df)
-    errors = {e.row: e for e in _validate(df, kinds, numbers)}
+    errors = {e.row: e for e in _check(df, kinds, numbers)}
     for e in errors.values():
         log.warning("%s", e)
     n = len(df)
@@ -260,9 +261,10 @@ def evaluate_designs(df: pd.DataFrame, *, batch_size=BATCH_SIZE, workers=1,
             idx = rows[start:start + batch_size]
             tasks.append((kind, {c: v[idx] for c, v in numbers.items()}, idx))
     if workers > 1 and len(tasks) > 1:
-        from fowt_mdo.study.workers import run_batches
+        from fowt_mdo.study.workers import map_in_order
 
-        results = run_batches(tasks, model_options, workers)
+        results = map_in_order(_run_batch, [(kind, chunk, model_options)
+                                            for kind, chunk, _ in tasks], workers)
     else:
         results = (_run_batch(kind, chunk, model_options) for kind, chunk, _ in tasks)
     for (_, _, idx), res in zip(tasks, results):
@@ -335,7 +337,7 @@ def main(argv=None) -> int:
     if missing:
         print(f"error: {args.input}: missing column(s): {', '.join(missing)}", file=sys.stderr)
         return 2
-    errors = validate_rows(df)
+    errors = check_rows(df)
     lines = csv_line_numbers(args.input, len(df)) if errors else []
     for e in errors:
         print(f"error: {args.input}: line {lines[e.row]}: {e.field}: {e.message}",

@@ -42,15 +42,15 @@ def build_problem(*, mooring, num_designs=1, omega=None, hydro_backend="analytic
 def load_compiled_kernels() -> None:
     """Load the compiled hydrodynamic and catenary kernels into this process, once.
 
-    numba loads a kernel's cached machine code at its first call (~1 s for all of them
-    here; on a fresh install it compiles them first, ~30 s, and caches the result next to
-    the modules). Doing that when a problem is built puts it with the other set-up costs
-    (imports, ``setup``) instead of inside the first evaluation, where it would make the
-    first generation of an optimisation look slower than it is: run by every rank of an
-    MPI run, it alone held ``mpirun -n 2`` at 1.59x one rank at population 400. One tiny
-    evaluation of each path, through the same functions the model calls. When numba has
-    to compile (its cache is cold or stale), :data:`COMPILING` is logged first (rank 0
-    only under ``mpirun``), so that a first run does not sit silent for half a minute.
+    numba loads a kernel's cached machine code at its first call (on a fresh install it
+    compiles them first and caches the result next to the modules). Doing that when a
+    problem is built puts it with the other set-up costs (imports, ``setup``) instead of
+    inside the first evaluation, where it would make the first generation of an
+    optimisation, and every rank's share of it under ``mpirun``, look slower than it is
+    (the measurements: ``benchmarks/history_study.md``). One tiny evaluation of each path,
+    through the same functions the model calls. When numba has to compile (its cache is
+    cold or stale), :data:`COMPILING` is logged first (rank 0 only under ``mpirun``), so
+    that a first run does not sit silent for half a minute.
     """
     from fowt_mdo.optimise import mpi as driver_mpi
     from fowt_mdo.physics.hydrodynamics import batch_coefficients

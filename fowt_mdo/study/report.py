@@ -89,6 +89,26 @@ def _fixed_decimals(values: np.ndarray, digits: int):
     return lambda v: f"{v:.{decimals}f}"
 
 
+def markdown(table: pd.DataFrame, *, index: bool = False, digits: int = 4) -> str:
+    """A GitHub markdown table (no extra dependency)."""
+    t = table.reset_index() if index else table
+    head = "| " + " | ".join(str(c) for c in t.columns) + " |"
+    rule = "|" + "|".join("---" for _ in t.columns) + "|"
+    body = ["| " + " | ".join(_cell(v, digits) for v in row) + " |"
+            for row in t.itertuples(index=False)]
+    return "\n".join([head, rule] + body)
+
+
+def _cell(value, digits) -> str:
+    if isinstance(value, (float, np.floating)):
+        if not np.isfinite(value):
+            return "–"
+        return f"{value:.{digits}g}" if abs(value) < 1e5 else f"{value:.3e}"
+    if value is None or (isinstance(value, str) and value == ""):
+        return ""
+    return str(value)
+
+
 def colour_of(x: str, y: str) -> str:
     """The report column coloured in the view of ``y`` against ``x``: the objective on
     neither axis (the nacelle acceleration when both axes are design variables)."""

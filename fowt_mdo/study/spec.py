@@ -87,9 +87,9 @@ class Study:
         ``static_pitch_classes`` (see :mod:`fowt_mdo.physics.criteria`).
     batch : bool
         Evaluate each generation in one model run (``num_designs = pop_size``, the
-        default: bit-identical to one design per run and about 3 times faster) instead of
-        one design per run. Under ``mpirun -n N`` each rank runs ``ceil(pop_size / N)``
-        designs at a time (:mod:`fowt_mdo.optimise.mpi`).
+        default: the same numbers as one design per run, with the set-up and the solves
+        shared) instead of one design per run. Under ``mpirun -n N`` each rank runs
+        ``ceil(pop_size / N)`` designs at a time (:mod:`fowt_mdo.optimise.mpi`).
 
     Raises
     ------
@@ -116,7 +116,7 @@ class Study:
     batch: bool = True
 
     def __post_init__(self):
-        _validate(self)
+        _check(self)
         if self.line_angle_deg is None:
             object.__setattr__(self, "line_angle_deg", LINE_ANGLE_DEG[self.mooring])
         for key in ("radius", "draft", "line_tension_t"):
@@ -147,7 +147,7 @@ class Study:
         return cls(**spec)
 
     def replace(self, **changes) -> Study:
-        """A copy with some fields changed (validated again); ``None`` values are ignored."""
+        """A copy with some fields changed (checked again); ``None`` values are ignored."""
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
 
     # ------------------------------------------------------------------ the problem
@@ -194,12 +194,24 @@ class Study:
         prob.set_val("hs", np.full(n, self.hs))
         prob.set_val("line_angle", np.full(n, self.line_angle_deg))
 
-    def setup(self):
-        """:meth:`build`, ``setup`` and :meth:`set_fixed_inputs` in one call."""
+    def setup(self, recorder=None):
+        """:meth:`build`, ``setup`` and :meth:`set_fixed_inputs` in one call, with
+        ``recorder`` (e.g. :meth:`recorder`) on the driver."""
         prob = self.build()
+        if recorder is not None:
+            prob.driver.add_recorder(recorder)
         prob.setup()
         self.set_fixed_inputs(prob)
         return prob
+
+    def recorder(self, path, **options):
+        """The HDF5 recorder of this study's runs (NSGA-II and sweeps alike) at ``path``;
+        ``options`` go to :class:`fowt_mdo.recorders.HDF5Recorder`."""
+        from fowt_mdo.recorders import HDF5Recorder
+
+        return HDF5Recorder(path, run_info={"name": self.name, "specification": self.to_dict(),
+                                            "seed": self.seed},
+                            columns=self.recorder_columns(), classify=classify, **options)
 
     def recorder_columns(self) -> dict:
         """Names of the margin and flag columns of the record."""
@@ -227,8 +239,8 @@ def classify(values: dict):
     return ok, reasons
 
 
-# ---------------------------------------------------------------------- validation
-def _validate(s: Study) -> None:
+# ---------------------------------------------------------------------- input checks
+def _check(s: Study) -> None:
     if not isinstance(s.name, str) or not re.fullmatch(r"[A-Za-z0-9_.\-]+", s.name):
         raise ValueError(f"name: {s.name!r} is not a valid problem name "
                          "(letters, digits, '_', '.', '-')")
@@ -251,7 +263,7 @@ def _validate(s: Study) -> None:
         _positive("line_angle_deg", s.line_angle_deg, "deg")
         if s.line_angle_deg > 90.0:
             raise ValueError(f"line_angle_deg: {s.line_angle_deg:g} deg is above 90 deg")
-    _validate_model_options(s)
+    _check_model_options(s)
     _integer("pop_size", s.pop_size, 4)
     _integer("generations", s.generations, 1)
     _integer("seed", s.seed, 0)
@@ -259,7 +271,7 @@ def _validate(s: Study) -> None:
         raise ValueError(f"batch: must be True or False, got {s.batch!r}")  # noqa: TRY004
 
 
-def _validate_model_options(s: Study) -> None:
+def _check_model_options(s: Study) -> None:
     from fowt_mdo.physics.hydrodynamics import BACKENDS
     from fowt_mdo.physics.hydrostatics import CONVENTIONS
     from fowt_mdo.physics.waves import SPECTRA

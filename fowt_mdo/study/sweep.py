@@ -44,16 +44,6 @@ RECORD = "record.h5"
 SUMMARY = "summary.json"
 
 
-def make_recorder(study, path, **options):
-    """The HDF5 recorder of a study's runs (the same for NSGA-II and sweeps)."""
-    from fowt_mdo.recorders import HDF5Recorder
-    from fowt_mdo.study.spec import classify
-
-    return HDF5Recorder(path, run_info={"name": study.name, "specification": study.to_dict(),
-                                        "seed": study.seed},
-                        columns=study.recorder_columns(), classify=classify, **options)
-
-
 def convention_of(study) -> str:
     """The study's stability convention (``"system"`` unless its criteria say otherwise)."""
     return study.criteria.get("stability_convention", "system")
@@ -145,14 +135,14 @@ def evaluate_grid(study, grid, record, *, batch_size=BATCH_SIZE, listener=None) 
         :meth:`ConventionTap.table` of the other stability convention.
     """
     prob = sweep_problem(study, grid, batch_size=batch_size)
-    prob.driver.add_recorder(make_recorder(study, record))
+    prob.driver.add_recorder(study.recorder(record))
     prob.setup()
     study.set_fixed_inputs(prob)
     other = next(c for c in CONVENTIONS if c != convention_of(study))
     tap = ConventionTap(prob, other)
     prob.driver.add_run_listener(tap)
     if listener is not None:
-        prob.driver.add_batch_listener(listener)
+        prob.driver.add_generation_listener(listener)
     run_driver_quietly(prob)
     return tap.table()
 

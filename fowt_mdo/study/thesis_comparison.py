@@ -1,8 +1,9 @@
-"""Validation report: the thesis's worked example and named designs, thesis beside ours.
+"""The thesis beside ours: the thesis's worked example and named designs through our model.
 
-``python -m fowt_mdo.study.thesis_comparison [--full] [--out PATH]`` evaluates the designs of
-``thesis_designs.csv`` (shipped in ``fowt_mdo/data``, described in its README.md) at both
-sea states with the OpenMDAO model and prints a summary of a few lines (:func:`summary`);
+``fowt-thesis [--full] [--out PATH]`` (also ``python -m fowt_mdo.study.thesis_comparison``)
+evaluates the designs of ``thesis_designs.csv`` (shipped in ``fowt_mdo/data``, described in
+its README.md) at both sea states with the OpenMDAO model and prints a summary of a few
+lines (:func:`summary`);
 ``--full`` prints, per quantity, the thesis's number, ours and the relative difference, and
 ``--out PATH`` writes that table as CSV (nothing is written without it). Extra rows for
 the worked example come from ``thesis_example.yaml`` (steel mass, restoring, natural
@@ -147,9 +148,9 @@ def summary(table: pd.DataFrame, convention: str) -> list[str]:
 def main(argv=None) -> int:
     from fowt_mdo.study import console
 
-    parser = console.OneLineParser(prog="python -m fowt_mdo.study.thesis_comparison",
-                           description="thesis beside ours for the named designs: a summary, "
-                           "the full table with --full, the CSV with --out")
+    parser = console.OneLineParser(prog="fowt-thesis",
+                                   description="thesis beside ours for the named designs: a "
+                                   "summary, the full table with --full, the CSV with --out")
     parser.add_argument("--full", action="store_true",
                         help="also print the full table (design, quantity, thesis, ours, diff_pct)")
     parser.add_argument("--out", metavar="PATH", help="write the full table as CSV to PATH")

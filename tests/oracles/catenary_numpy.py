@@ -15,9 +15,8 @@ import logging
 
 import numpy as np
 
-from fowt_mdo.physics.mooring.catenary import (
-    DEFAULT_MAXITER,
-    DEFAULT_TOL,
+from fowt_mdo.physics.mooring.catenary import DEFAULT_MAXITER, DEFAULT_TOL
+from fowt_mdo.physics.mooring.catenary_kernel import (
     GUESS_ITER,
     H_FLOOR,
     REGIMES,

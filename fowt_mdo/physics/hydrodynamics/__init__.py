@@ -3,10 +3,10 @@
 One interface, two backends:
 
 - ``"analytic"`` (default): matched eigenfunction expansions in finite depth
-  (:mod:`fowt_mdo.physics.hydrodynamics.analytic`), fast enough for every optimiser evaluation;
+  (:mod:`.analytic_batch`), all hulls of a batch solved together, fast enough for every
+  optimiser evaluation; one hull is a batch of one;
 - ``"bem"``: Capytaine on an axisymmetric mesh with an interior lid, cached in HDF5 by
-  geometry, depth, frequency grid and mesh (:mod:`fowt_mdo.physics.hydrodynamics.bem`), the
-  independent reference.
+  geometry, depth, frequency grid and mesh (:mod:`.bem`), the independent reference.
 
 Conventions (both backends): z up, still water line z = 0, seabed z = -depth, hull from
 z = -draft to the free surface; coefficients about the centre of the waterplane; dofs
@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fowt_mdo.constants import MAX_HULL_RADIUS, MAX_WATER_DEPTH, RHO_WATER, G
+from fowt_mdo.constants import RHO_WATER, G
+from fowt_mdo.physics.hydrodynamics.hull import check_hull
 
 BACKENDS = ("analytic", "bem")
 
@@ -45,40 +46,6 @@ class HydroCoefficients:
     excitation_force: np.ndarray
 
 
-def check_hull(*, radius, draft, depth, omega) -> np.ndarray:
-    """Validate a hull and a frequency grid; return omega as a 1-D float array.
-
-    Raises
-    ------
-    ValueError
-        naming the offending argument (non-positive, NaN, draft >= depth, omega <= 0).
-    """
-    for name, value in (("radius", radius), ("draft", draft), ("depth", depth)):
-        v = np.asarray(value, dtype=float)
-        if v.ndim != 0:
-            raise ValueError(f"{name} must be a scalar, got shape {v.shape}")
-        if not np.isfinite(v):
-            raise ValueError(f"{name} must be finite, got {value}")
-        if v <= 0.0:
-            raise ValueError(f"{name} must be positive, got {value}")
-    if float(depth) > MAX_WATER_DEPTH:
-        raise ValueError(f"depth {float(depth):g} m beyond the model's range "
-                         f"(at most {MAX_WATER_DEPTH:g} m)")
-    if float(radius) > MAX_HULL_RADIUS:
-        raise ValueError(f"radius {float(radius):g} m beyond the model's range "
-                         f"(at most {MAX_HULL_RADIUS:g} m)")
-    if float(draft) >= float(depth):
-        raise ValueError(f"draft {float(draft):g} m must be less than depth {float(depth):g} m")
-    w = np.atleast_1d(np.asarray(omega, dtype=float))
-    if w.ndim != 1 or w.size == 0:
-        raise ValueError("omega must be a non-empty 1-D array of frequencies")
-    if not np.all(np.isfinite(w)):
-        raise ValueError("omega must be finite (NaN or infinity found)")
-    if np.any(w <= 0.0):
-        raise ValueError(f"omega must be positive, got min {w.min():g} rad/s")
-    return w
-
-
 def cylinder_coefficients(radius, draft, depth, omega, *, backend="analytic", rho=RHO_WATER,
                           g=G, **backend_options) -> HydroCoefficients:
     """Added mass, radiation damping and exciting force of a truncated vertical cylinder.
@@ -97,10 +64,10 @@ def cylinder_coefficients(radius, draft, depth, omega, *, backend="analytic", rh
     """
     w = check_hull(radius=radius, draft=draft, depth=depth, omega=omega)
     if backend == "analytic":
-        from fowt_mdo.physics.hydrodynamics import analytic
+        from fowt_mdo.physics.hydrodynamics import analytic_batch
 
-        a, b, x = analytic.solve(float(radius), float(draft), float(depth), w, rho=rho, g=g,
-                                 **backend_options)
+        a, b, x = (m[0] for m in analytic_batch.solve_batch(
+            float(radius), float(draft), float(depth), w, rho=rho, g=g, **backend_options))
     elif backend == "bem":
         from fowt_mdo.physics.hydrodynamics import bem
 
@@ -118,8 +85,7 @@ def batch_coefficients(radius, draft, depth, omega, *, backend="analytic", rho=R
     Identical hulls (same radius, draft and depth, as in a sweep over pretensions) are solved
     once. Hulls that fail validation are returned as NaN (the caller reports them as
     infeasible). The analytic backend solves all valid hulls together
-    (:func:`fowt_mdo.physics.hydrodynamics.analytic_batch.solve_batch`, the same numbers as
-    :func:`cylinder_coefficients` to its rounding noise); the others hull by hull.
+    (:func:`.analytic_batch.solve_batch`); the others hull by hull.
     """
     r = np.atleast_1d(np.asarray(radius, float))
     d = np.atleast_1d(np.asarray(draft, float))

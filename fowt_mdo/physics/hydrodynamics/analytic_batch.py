@@ -1,216 +1,131 @@
-"""Batched matched-eigenfunction solver: many truncated cylinders on one frequency grid.
+"""Truncated vertical cylinders in finite depth: matched eigenfunctions with an edge Galerkin.
 
-The same formulation, series, truncations and tail corrections as
-:func:`fowt_mdo.physics.hydrodynamics.analytic.solve` (see its module docstring), vectorised over a
-leading hull axis:
+Radiation (surge, heave, pitch) and diffraction of surface-piercing vertical circular
+cylinders, radius ``a``, draft ``d``, in water of depth ``h`` (gap ``s = h - d`` under the
+hull), after Yeung (1981), Garrett (1971) and Mavrakos (1988), with the unknown radial
+velocity below the hull expanded in edge-singular Gegenbauer functions (Porter & Evans
+1995) instead of the inner eigenfunctions, which turns the slowly converging mode
+truncation into a 10 x 10 system per frequency and azimuthal order, and the series into
+sums computed once per hull with a tail correction (:mod:`.series`). Many hulls on one
+frequency grid are solved together; one hull is a batch of one.
 
+Formulation (z up, ``u = z + h``, time factor ``exp(+i w t)``, ``nu = w^2 / g``)
+----------------------------------------------------------------------------
+Azimuthal order ``m = 0`` (heave) and ``m = 1`` (``cos theta``: surge, pitch), potential per
+unit body velocity ``phi = psi(r, u) cos(m theta)``:
+
+- outer region ``r >= a``: ``psi = sum_n A_n R_n(r) Z_n(u)``, ``R_0 = H_m^(2)(k_0 r)/H_m^(2)(k_0 a)``
+  (outgoing), ``R_n = K_m(k_n r)/K_m(k_n a)``, ``Z_n`` orthonormal (:mod:`.eigen`);
+- inner region (``r <= a``, ``0 <= u <= s``): ``psi = psi_p + sum_l B_l I_m(lam_l r)/I_m(lam_l a) Y_l(u)``
+  with the particular solutions ``psi_p = [u^2 - r^2/2]/(2s)`` (heave, ``d psi/dz = 1`` on the
+  bottom) and ``psi_p = -[r u^2 - r^3/4]/(2s)`` (pitch about +y, ``d psi/dz = -x``);
+- side wall (``u > s``) body condition ``d psi/dr = f``: ``f = 1`` (surge), ``z`` (pitch), 0 (heave);
+- on ``r = a, u < s`` the radial velocity is ``v(u) = sum_p a_p q_p(u)`` (:mod:`.edge`). Then
+  ``A_n R_n'(a) = int v Z_n + int f Z_n`` and ``B_l I_m'/I_m lam_l = int v Y_l - int psi_p,r Y_l``
+  in closed form, and continuity of the potential, tested with every ``q_p`` (Galerkin),
+  gives ``[sum_n V_pn V_qn / R_n' - sum_l W_pl W_ql / rho_l'] a_q = rhs_p``. For ``m = 0`` the
+  constant inner mode adds the unknown ``B_0`` and the flux condition ``int v Y_0 = int psi_p,r Y_0``.
+
+Diffraction: incident wave of unit amplitude toward +x with crest at x = 0,
+``phi_I = (i g / w) cosh k_0(z+h)/cosh k_0 h exp(-i k_0 x)``,
+``exp(-i k r cos theta) = sum_m eps_m (-i)^m J_m(k r) cos(m theta)``, same equations with
+the incident field added to the outer potential and ``v`` the total radial velocity.
+
+Coefficients, normals ``n`` out of the body: ``A_ij - i B_ij / w = -rho int phi_j n_i dS``,
+``X_i = i w rho int (phi_I + phi_S) n_i dS``; ``n_5 = z n_x - x n_z`` (pitch about +y).
+By symmetry ``A22 = A11``, ``A44 = A55``, ``A24 = A42 = -A15`` (roll about +x: the 90 degree turn
+about z maps surge to sway and pitch to minus roll); yaw and heave-pitch couplings vanish.
+
+Batching
+--------
 - hulls are grouped by water depth; within a group every hull has the same mode counts,
-  so the dispersion roots, the mode normalisations ``c_n``, ``sin k_n h``, ``cos k_n h``, the
+  so the dispersion roots, the normalisations ``c_n``, ``sin k_n h``, ``cos k_n h``, the
   Lagrange weights of the interpolated outer tail and the Hurwitz-zeta factors of the
-  series remainders are computed once per depth (:class:`_DepthTables`);
+  remainders are computed once per depth (:func:`.series.depth_tables`, cached);
 - hulls are processed in chunks of about :data:`CHUNK_POINTS` (hull, mode, frequency)
-  points, and within a chunk the evanescent points of every section of the outer series
-  (head: every frequency; near and far tails: Chebyshev nodes in ``nu``) in blocks of
-  :data:`BLOCK_POINTS`: the edge transforms of ``k_n s``, the ``K_m`` ratios of ``k_n a``
-  (:mod:`.bessel_batch`) and the block's Gram sums, so no array of all points is formed;
-  one compiled loop over the points does all of it (:mod:`.kernels`; the numpy version
-  :func:`_section_grams_numpy` is kept as its tested reference);
-- the depth tables are cached on (frequency grid, depth, options): ~3 ms a call, a third of
-  a single-hull solve;
+  points; the Gram sums of every section of the outer series in one compiled call per
+  section (:func:`.kernels.section_grams_hulls`), those of the inner series by
+  :func:`.inner_batch.inner_grams`;
 - the Galerkin systems of all (hull, frequency) pairs of a chunk are solved together:
   their matrix is ``R + i gamma u u^T``, ``R`` real (outer minus inner Gram), the rank-one
-  imaginary part from the propagating mode, so real solves and the Sherman-Morrison
-  formula replace complex ones (:func:`.linalg_batch.solve_galerkin`, LAPACK); the heave
-  system's constant inner mode is
-  eliminated as a bordered block.
+  imaginary part from the propagating mode (:func:`.linalg_batch.solve_galerkin`); the
+  heave system's constant inner mode is eliminated as a bordered block.
 
-Measured (300 hulls, 80 frequencies, 200 m, 2-core AMD EPYC): 2.6 ms CPU per hull before the
-compiled solves and Gram passes (:mod:`.kernels`: 0.36 s of the 0.64 s, the solves 0.065 s),
-~2.3 ms after; one hull 6.6 -> 5.9 ms (the machine shared, +-5 %). One hull was then
-dominated by numpy calls outside the kernel (~1.5 us each, whatever their size); compiled
-since, the same operations in the same order: the power series of the edge transforms and of the
-propagating mode's ``I_mu`` (:mod:`.series_kernels`), the lane tables of the section kernel
-(:func:`.kernels.section_grams_hulls`) and the inner series' vectors and ``I_1/I_0``
-(:func:`.kernels.inner_vectors`): one hull 5.85 -> 3.65 ms (median of 400, runs interleaved
-with HEAD's), the batch 2.28 -> 2.1 ms CPU per hull. Left in numpy: the post-solve
-reductions of :func:`_heave` and :func:`_surge_pitch` (~0.5 ms), whose summation order
-would change.
+The Galerkin systems have condition numbers ~1e12: the coefficients move by up to ~8e-9 of
+a coefficient's band maximum when the radius changes by one ulp (depth 200 m; ~1e-11 at
+60 m). Memory: ~15-25 MB of work arrays per chunk whatever the number of hulls, plus the
+outputs (0.7 kB per hull and frequency).
 
-Agreement with :func:`.analytic.solve`: the Galerkin systems have condition numbers ~1e12,
-and ``solve`` itself moves by up to ~8e-9 of a coefficient's band maximum when the radius
-changes by one ulp (depth 200 m; ~1e-11 at 60 m). The batched results differ from it by
-about as much (worst 1e-8, median 3e-10; ``tests/test_hydro_analytic.py``); the inner
-series, whose bottom-row sums cancel to 1e-7 of their terms, is evaluated in the reference's
-operation order for that reason. Memory: ~15-25 MB of work arrays per chunk whatever the
-number of hulls, plus the outputs (0.7 kB per hull and frequency): 78 MB traced peak for
-1000 hulls x 80 frequencies.
+Validation (``tests/test_hydro_analytic.py``)
+---------------------------------------------
+- Long waves: ``X3 -> rho g pi a^2``, ``B33 -> rho pi^2 a^4 w / (4h)``,
+  ``X1 -> i g k (rho V + A11)``, ``X5 -> i g k (M_FK + A51)`` (to 1e-4 at w = 0.002-0.005).
+- The single-hull formulation of the same equations in numpy
+  (``tests/oracles/cylinder_single_hull.py``): within 3e-8 of each coefficient's band
+  maximum (the one-ulp sensitivity above).
+- Haskind-Newman relation in finite depth, ``B_jj = k |X_j|^2 / (4 rho g c_g)`` (heave) and
+  ``k |X_j|^2 / (8 rho g c_g)`` (surge, pitch), B from the radiation solution and X from the
+  diffraction solution: satisfied to 5e-6 or better on the four reference hulls;
+  ``A15 = A51`` (two independent integrals) to 2e-5.
+- OpenFLASH 1.0.41 (independent eigenfunction code, heave only), worked example hull at
+  0.2-1.5 rad/s with 200 harmonics: A33 within 0.13 %, B33 within 0.3 %, about its own
+  truncation error (its results move by 0.1-0.2 % between 50, 100 and 200 harmonics).
+- Capytaine (:mod:`.bem`): signs and phases agree (A24 = -A15 with roll about +x, and
+  X = conj of Capytaine's exciting force). On the spar (4.5, 50, 200) the BEM converges to
+  first order in the panel size toward this solver: A11 differs by 3.1, 2.4, 1.7 % on the
+  fine, finer and finest meshes, B55 by 4.7, 3.6, 2.6 %, and the Richardson extrapolation of
+  the three meshes agrees within 0.1 % (A11, A55, A15, B11, B55) and 0.2-0.4 % (A33, B33).
+  Worked example against the ``"fine"`` mesh (``benchmarks/bench_hydro.py``, 200
+  frequencies): A33 0.27 %, B33 0.89 %, A11 1.55 %, A55 1.73 %, B55 2.10 %, ``|X|`` < 0.8 %,
+  the same first-order mesh error as on the spar at that mesh.
+
+References
+----------
+R. W. Yeung, "Added mass and damping of a vertical cylinder in finite-depth waters",
+Applied Ocean Research 3 (1981) 119-133.
+C. J. R. Garrett, "Wave forces on a circular dock", J. Fluid Mech. 46 (1971) 129-139.
+S. A. Mavrakos, "Hydrodynamic coefficients for a thick-walled bottomless cylindrical body
+floating in water of finite depth", Ocean Engineering 15 (1988) 213-229.
+R. Porter and D. V. Evans, J. Fluid Mech. 294 (1995) 155-180 (edge-singular bases).
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy import special
 
-from fowt_mdo.physics.hydrodynamics import bessel_batch, edge, eigen, kernels
-from fowt_mdo.physics.hydrodynamics.analytic import (
-    HEAD_FACTOR,
+from fowt_mdo.physics.hydrodynamics import bessel_batch, bessel_tables, edge, kernels
+from fowt_mdo.physics.hydrodynamics.inner_batch import inner_grams
+from fowt_mdo.physics.hydrodynamics.linalg_batch import solve_galerkin
+from fowt_mdo.physics.hydrodynamics.series import (
     N_EDGE,
     N_SERIES,
     N_TAIL_NODES,
-    _chebyshev_nodes,
-    _edge_decay,
-    _lagrange,
+    cached_depth_tables,
     series_options,
 )
-from fowt_mdo.physics.hydrodynamics.inner_batch import _inner_grams, _inner_grams_numpy  # noqa: F401
-from fowt_mdo.physics.hydrodynamics.linalg_batch import solve_galerkin
 
 logger = logging.getLogger(__name__)
 
 #: (hull, mode, frequency) points per chunk of hulls: bounds the work arrays (~100 bytes a
-#: point: ~25 MB) and amortises the per-chunk numpy calls (smaller chunks measured slower)
+#: point: ~25 MB) and amortises the per-chunk numpy calls
 CHUNK_POINTS = 2**18
-#: points per block of the elementwise kernels: keeps numpy's temporaries below the
-#: allocator's mmap threshold (128 kB), above which they cost several times more
-BLOCK_POINTS = 12288
+_EMPTY = np.empty(0)
 
 
-@dataclass(frozen=True)
-class _Section:
-    """Evanescent modes of one part of the outer series at one depth: ``rows`` frequencies
-    (the grid, or Chebyshev nodes in ``nu``) times ``modes`` consecutive modes, flattened."""
-
-    rows: int
-    modes: int
-    k: np.ndarray          # (rows * modes,) wavenumbers
-    inv_k: np.ndarray
-    c: np.ndarray          # normalisations c_n
-    sin_h: np.ndarray      # sin k h, cos k h
-    cos_h: np.ndarray
-    amplitude: np.ndarray  # (families, rows * modes): c sqrt(2/pi) k^-(lam + 1/2)
-    k_min: float
-
-
-@dataclass(frozen=True)
-class _DepthTables:
-    """Hull-independent data of one depth."""
-
-    depth: float
-    opts: dict
-    sections: tuple        # head (every frequency), near and far tails (at nodes)
-    lagrange: tuple        # (n_w, nodes) weights of the near and far sections
-    far_window: tuple      # (start, n^decay (K, n_win), n_win as float) of the outer remainder
-    far_zeta: np.ndarray   # (K, K) zeta(beta, N + 1)
-    inner_window: tuple    # the same for the inner series
-    inner_zeta: np.ndarray
-    k0: np.ndarray         # (n_w,) propagating wavenumbers
-    c0: np.ndarray
-
-
-def _section(k, h):
-    lam = np.array(edge.FAMILIES)
-    flat = k.ravel()
-    c = 1.0 / np.sqrt(0.5 * h + np.sin(2.0 * flat * h) / (4.0 * flat))
-    amplitude = c * np.sqrt(2.0 / np.pi) * flat ** -(lam[:, None] + 0.5)
-    return _Section(rows=k.shape[0], modes=k.shape[1], k=flat, inv_k=1.0 / flat, c=c,
-                    sin_h=np.sin(flat * h), cos_h=np.cos(flat * h), amplitude=amplitude,
-                    k_min=float(flat.min()))
-
-
-def _remainder_window(index, decay):
-    """Window (last quarter of the series) and Hurwitz-zeta factors of the remainder estimate
-    of :func:`.analytic._gram_with_remainder` for mode numbers ``index``."""
-    start = 3 * index.size // 4
-    n_win = index[start:].astype(float)
-    zeta = special.zeta(decay[:, None] + decay[None, :] + 1.0, index[-1] + 1.0)
-    return (start, n_win ** decay[:, None], n_win), zeta
-
-
-def _depth_tables(nu, h, opts):
-    n_edge, n_series = opts["n_edge"], opts["n_series"]
-    n_head = max(opts["n_modes"], int(np.ceil(HEAD_FACTOR * nu.max() * h / np.pi)))
-    n_far = min(max(4 * n_head, n_head + 64), n_series - 64)
-    near = _chebyshev_nodes(nu.max(), opts["n_tail_nodes"])
-    far = _chebyshev_nodes(nu.max(), 3)
-    ks = [eigen.evanescent_wavenumbers(nu, h, n_head),
-          eigen.evanescent_wavenumbers(near, h, n_far - n_head, first=n_head + 1),
-          eigen.evanescent_wavenumbers(far, h, n_series - n_far, first=n_far + 1)]
-    far_window, far_zeta = _remainder_window(np.arange(n_far + 1, n_series + 1),
-                                             np.concatenate([_edge_decay(n_edge), [1.0, 1.0]]))
-    inner_window, inner_zeta = _remainder_window(
-        np.arange(1, n_series), np.concatenate([_edge_decay(n_edge), [1.0, 1.0, 2.0]]))
-    k0 = eigen.propagating_wavenumber(nu, h)
-    tanh_h = np.tanh(k0 * h)
-    sech_h = 2.0 * np.exp(-k0 * h) / (1.0 + np.exp(-2.0 * k0 * h))
-    return _DepthTables(
-        depth=h, opts=opts, sections=tuple(_section(k, h) for k in ks),
-        lagrange=(_lagrange(nu, near), _lagrange(nu, far)),
-        far_window=far_window, far_zeta=far_zeta, inner_window=inner_window,
-        inner_zeta=inner_zeta, k0=k0, c0=1.0 / np.sqrt(0.5 * h * sech_h**2 + tanh_h / (2.0 * k0)))
-
-
-@lru_cache(maxsize=8)
-def _cached_depth_tables(nu_bytes, h, opts_items):
-    """:func:`_depth_tables` cached on (grid, depth, options): ~3 ms a call, the whole cost
-    of a single-hull call's ~10 ms that does not depend on the hull (the tables are only
-    read, never written)."""
-    return _depth_tables(np.frombuffer(nu_bytes), h, dict(opts_items))
-
-
-def _blocks(n_hulls, rows, modes, size):
-    """(hull slice, row slice) pairs covering (n_hulls, rows) in blocks of ~size points, each
-    contiguous in C order: whole rows of several hulls, or some rows of one hull."""
-    if rows * modes <= size:
-        step = max(1, size // (rows * modes))
-        return [(slice(h, min(h + step, n_hulls)), slice(0, rows)) for h in range(0, n_hulls, step)]
-    step = max(1, size // modes)
-    return [(slice(h, h + 1), slice(r, min(r + step, rows))) for h in range(n_hulls)
-            for r in range(0, rows, step)]
-
-
-def _block_points(sec, rs, a, s, h, counts, work, series):
-    """Mode vectors ``b_n = [V_p, wall0, wall1]`` and the same weighted by ``1/R_n'``,
-    ``[b_n[:P] / R_n'(m=0), b_n / R_n'(m=1)]``, of the rows ``rs`` of a section for the hulls
-    (a, s), written to the work arrays; returned as views (nc, rows, P+2, modes) and
-    (nc, rows, 2P+2, modes)."""
-    n_p = sum(counts)
-    shape = (a.size, sec.rows, sec.modes)
-    k, c, inv_k = (arr.reshape(shape[1:])[rs] for arr in (sec.k, sec.c, sec.inv_k))
-    sb, ab = s[:, None, None], a[:, None, None]
-    x = sb * k
-    v, weighted = (w[:, :x.shape[0], :x.shape[1]] for w in work)
-    trig = np.sin(x), np.cos(x)
-    amps = [amp.reshape(shape[1:])[rs] * s[:, None, None] ** (0.5 - lam)   # c s (k s)^-(lam+1/2)
-            for amp, lam in zip(sec.amplitude, edge.FAMILIES)]
-    bessel_batch.cosine_transform(x, counts, trig, inv_k / sb, amps, c * sb, v[:n_p], series)
-    sin_x, cos_x = trig
-    sin_h, cos_h = sec.sin_h.reshape(shape[1:])[rs], sec.cos_h.reshape(shape[1:])[rs]
-    np.multiply(c * (sin_h - sin_x), inv_k, out=v[n_p])
-    np.multiply(c, ((h - sb) * sin_x + (cos_h - cos_x) * inv_k) * inv_k, out=v[n_p + 1])
-    xa = ab * k
-    r = bessel_batch.k1_over_k0(xa)
-    np.multiply(v[:n_p], ab / (-xa * r), out=weighted[:n_p])
-    np.multiply(v, ab / (-xa / r - 1.0), out=weighted[n_p:])
-    return np.moveaxis(v, 0, 2), np.moveaxis(weighted, 0, 2)
-
-
-def _section_grams(tab, sec, a, s, tail):
-    """Gram sums ``sum_n b_n b_n^T / R_n'`` of one section, m = 0 (P x P) and m = 1
-    ((P+2) square), each (nc, rows, K, K); the far tail (``tail``) with its remainder.
-
-    One compiled call (:func:`.kernels.section_grams_hulls`) forms the lane tables and the
-    power-series values (:func:`_section_series`) and sums: ~25 numpy calls fewer, 0.1 ms
-    per section of a single-hull solve."""
+def section_grams(tab, sec, a, s, tail):
+    """Gram sums ``sum_n b_n b_n^T / R_n'`` of one section (:class:`.series.Section`),
+    m = 0 (P x P) and m = 1 ((P+2) square), each (nc, rows, K, K); the far tail (``tail``)
+    with its remainder. One compiled call, :func:`.kernels.section_grams_hulls`, with
+    ``K_1/K_0`` passed in where a section has arguments below the fitted octaves."""
     counts = tab.opts["n_edge"]
     consts = _kernel_constants(counts)
     n_p = consts[1].size
     grams = [np.empty((a.size * sec.rows, n, n)) for n in (n_p, n_p + 2)]
     given = _EMPTY
-    if a.min() * sec.k_min < 2.0 ** (bessel_batch._FIT_OCTAVES[0] - 1):   # kernels docstring
+    if bessel_tables.below_fitted_octaves(a.min() * sec.k_min):
         given = bessel_batch.k1_over_k0(a[:, None] * sec.k).ravel()
     if tail:
         start, n_pow, n_win = tab.far_window
@@ -223,83 +138,32 @@ def _section_grams(tab, sec, a, s, tail):
     return [g.reshape(a.size, sec.rows, *g.shape[1:]) for g in grams]
 
 
-_EMPTY = np.empty(0)
-
-
 @lru_cache(maxsize=4)
 def _kernel_constants(counts):
     """Hull-independent arguments of :func:`.kernels.section_grams`."""
     lam = np.array(edge.FAMILIES)
     sign = np.where(np.arange(10) % 4 < 2, 1.0, -1.0)
-    hankel = np.array([[bessel_batch._hankel_coefficients(mu, 10) * sign for mu in (f, f + 1.0)]
+    hankel = np.array([[bessel_tables.hankel_coefficients(mu, 10) * sign for mu in (f, f + 1.0)]
                        for f in edge.FAMILIES])
     phi = (0.5 * lam + 0.25) * np.pi
     n_k = sum(counts) + 2
-    table, lams, n_per, two_pow = bessel_batch._series_constants(counts, edge._N_SERIES)
+    table, lams, n_per, two_pow = bessel_tables.series_constants(counts, edge._N_SERIES)
     return (lam, edge._family_constants(counts)[2], n_per, lams, edge._family_constants(counts)[2],
             hankel, np.stack([np.cos(phi), np.sin(phi)], 1), table, two_pow,
-            bessel_batch._ratio_table("k").T.copy(),
-            np.array(bessel_batch._ratio_coefficients(1.0, 1.0)),
-            np.array(bessel_batch._ratio_coefficients(0.0, 1.0)),
+            *bessel_tables.compiled_ratio_constants("k", 1.0),
             (-1, np.ones((n_k, 1)), np.ones((n_k, 1)), np.ones((n_k, n_k))))   # no remainder
-
-
-def _section_grams_numpy(tab, sec, a, s, tail):
-    """:func:`_section_grams` in numpy: blocks of points, BLAS products (the reference the
-    compiled kernel is tested against; ~2 ms per hull slower)."""
-    counts = tab.opts["n_edge"]
-    n_p = sum(counts)
-    grams = [np.empty((a.size, sec.rows, n, n)) for n in (n_p, n_p + 2)]
-    blocks = _blocks(a.size, sec.rows, sec.modes, BLOCK_POINTS)
-    hs, rs = blocks[0]
-    block = (hs.stop - hs.start, rs.stop - rs.start, sec.modes)
-    work = (np.empty((n_p + 2,) + block), np.empty((2 * n_p + 2,) + block))
-    index, values = _section_series(sec, a, s, counts)
-    for hs, rs in blocks:
-        first = (hs.start * sec.rows + rs.start) * sec.modes       # block's points, C order
-        last = ((hs.stop - 1) * sec.rows + rs.stop) * sec.modes
-        i0, i1 = np.searchsorted(index, [first, last])
-        vs, ws = _block_points(sec, rs, a[hs], s[hs], tab.depth, counts, work,
-                               (index[i0:i1] - first, values[:, i0:i1]))
-        for g, lo, hi in ((grams[0], 0, n_p), (grams[1], n_p, None)):
-            left, right = ws[:, :, lo:hi], vs[:, :, :g.shape[-1]]
-            if tail:
-                g[hs, rs] = _tail_gram(left, right, tab.far_window, tab.far_zeta)
-            else:
-                np.matmul(left, np.swapaxes(right, -1, -2), out=g[hs, rs])
-    return grams
-
-
-def _section_series(sec, a, s, counts):
-    """Flat indices (C order over (nc, points)) of the arguments ``k s < 12`` of a section and
-    their edge transforms by the power series, computed for the whole chunk at once (numpy:
-    the reference path; the compiled one forms them in :func:`.kernels.section_grams_hulls`)."""
-    x = s[:, None] * sec.k
-    index = np.flatnonzero(x < edge._X_SERIES)
-    scale = (sec.c * s[:, None]).ravel()[index]
-    return index, bessel_batch._series_transform_numpy(x.ravel()[index], counts, scale)
 
 
 def _outer_grams(tab, a, s):
     """Outer Gram matrices of the evanescent series: m = 0 (P x P) and m = 1 (P+2 square),
     each (nc, n_w, K, K); head exact, tails interpolated from their nodes, remainder added."""
-    head, near, far = (_section_grams(tab, sec, a, s, tail=i == 2)
+    head, near, far = (section_grams(tab, sec, a, s, tail=i == 2)
                        for i, sec in enumerate(tab.sections))
     weights = np.concatenate(tab.lagrange, axis=1)                    # (n_w, nodes)
     for m in (0, 1):                     # head += sum_j l_j(nu) G(node j)
         nodes = np.concatenate([near[m], far[m]], axis=1)                # (nc, nodes, K, K)
         head[m] += (weights @ nodes.reshape(nodes.shape[0], nodes.shape[1], -1)).reshape(head[m].shape)
     return head
-
-
-def _tail_gram(weighted, vectors, window, zeta):
-    """Gram sum of the far tail plus the remainder estimate of
-    :func:`.analytic._gram_with_remainder`, from the weighted and plain vectors (..., K, n)."""
-    start, n_pow, n_win = window
-    n_k = vectors.shape[-2]
-    right = vectors[..., start:] * n_pow[:n_k]
-    coef = ((weighted[..., start:] * (n_pow[:n_k] * n_win)) @ np.swapaxes(right, -1, -2)) / n_win.size
-    return weighted @ np.swapaxes(vectors, -1, -2) + coef * zeta[:n_k, :n_k]
 
 
 def _propagating(tab, w, g, a, s):
@@ -377,7 +241,9 @@ def _surge_pitch(a, s, b0, inv_r0, beta, g_out, inner, counts):
 
 
 def _coefficients(w, rho, n1, n3, n5):
-    """Assemble A, B (nc, n_w, 6, 6) and X (nc, n_w, 6) as :func:`.analytic.solve`."""
+    """A, B (nc, n_w, 6, 6) and X (nc, n_w, 6) from the integrals ``int phi n_i dS``
+    (module docstring: ``A - i B / w = -rho int phi_j n_i dS``, ``X = i w rho int phi n dS``;
+    sway and roll from surge and pitch by the 90 degree turn about z)."""
     radiation = np.zeros(n1.shape[:2] + (6, 6), complex)
     radiation[..., 2, 2] = n3[..., 0]
     radiation[..., 0, 0], radiation[..., 0, 4] = n1[..., 0], n1[..., 1]
@@ -394,7 +260,7 @@ def _solve_chunk(tab, w, g, rho, a, s):
     """A, B, X of the hulls (radius ``a``, gap ``s``) of one chunk at the depth of ``tab``."""
     counts = tab.opts["n_edge"]
     outer = _outer_grams(tab, a, s)
-    inner = _inner_grams(tab, a, s)
+    inner = inner_grams(tab, a, s)
     b0, inv_r0, beta = _propagating(tab, w, g, a, s)
     n3 = _heave(a, s, b0, inv_r0[0], beta[0], outer[0], inner[0], counts)
     n1, n5 = _surge_pitch(a, s, b0, inv_r0[1], beta[1], outer[1], inner[1], counts)
@@ -409,13 +275,13 @@ def solve_batch(radius, draft, depth, omega, *, rho, g, n_modes=None, n_edge=N_E
     ----------
     radius, draft, depth : array_like, broadcast to shape (n,)
         ``a``, ``d``, ``h`` [m] of every hull, ``0 < d < h`` (not checked here: see
-        :func:`fowt_mdo.physics.hydrodynamics.check_hull`).
+        :func:`.hull.check_hull`).
     omega : ndarray, shape (n_w,)
         positive wave frequencies [rad/s], common to all hulls.
     rho, g : float
         water density [kg/m^3], gravity [m/s^2].
     n_modes, n_edge, n_series, n_tail_nodes
-        truncation options, as in :func:`fowt_mdo.physics.hydrodynamics.analytic.solve`.
+        truncation options (:func:`.series.series_options`).
     chunk_points : int
         about how many (hull, mode, frequency) points are processed at once (work arrays
         ~100 bytes a point; at least one hull per chunk).
@@ -423,10 +289,12 @@ def solve_batch(radius, draft, depth, omega, *, rho, g, n_modes=None, n_edge=N_E
     Returns
     -------
     A : ndarray (n, n_w, 6, 6)
+        added mass about (0, 0, 0) [kg, kg m, kg m^2].
     B : ndarray (n, n_w, 6, 6)
+        radiation damping [N s/m, N s, N m s].
     X : ndarray (n, n_w, 6) complex
-        as :func:`.analytic.solve` for every hull (to its rounding noise, see the module
-        docstring).
+        exciting force per unit wave amplitude [N/m, N m/m], ``Re[X e^{i w t}]``, phase of
+        the crest at x = 0.
     """
     a, d, h = (np.ravel(v).astype(float) for v in np.broadcast_arrays(radius, draft, depth))
     w = np.asarray(omega, dtype=float)
@@ -438,7 +306,7 @@ def solve_batch(radius, draft, depth, omega, *, rho, g, n_modes=None, n_edge=N_E
         hulls = np.flatnonzero(h == h_value)
         opts = series_options(nu.max(), float(h_value), n_modes=n_modes, n_edge=n_edge,
                               n_series=n_series, n_tail_nodes=n_tail_nodes)
-        tab = _cached_depth_tables(nu.tobytes(), float(h_value), tuple(sorted(opts.items())))
+        tab = cached_depth_tables(nu.tobytes(), float(h_value), tuple(sorted(opts.items())))
         step = max(1, int(chunk_points) // (sum(sec.k.size for sec in tab.sections)
                                              + opts["n_series"]))
         logger.debug("depth %g m: %d hulls in chunks of %d, options %s", h_value, hulls.size,

@@ -14,10 +14,14 @@ projections on the vertical modes are closed form (Gradshteyn & Ryzhik 7.321, DL
     int_0^1 (1 - t^2)^(lam - 1/2) C_{2p}^lam(t) cos(x t) dt
         = pi 2^-lam (-1)^p Gamma(2p + 2 lam) / ((2p)! Gamma(lam)) J_{2p+lam}(x) / x^lam,
 
-and the same with ``cosh`` and ``(-1)^p I_{2p+lam}``. The Bessel functions of fractional
-order are evaluated here in numpy (power series below ``x = 12``, Hankel's asymptotic series
-above, then upward recurrence, which is stable for ``x`` above the order), since scipy's
-general-order routines cost about 0.5 us a value and this solver needs ~1e5 of them.
+and the same with ``cosh`` and ``(-1)^p I_{2p+lam}``.
+
+:func:`cosine_transform` evaluates the Bessel functions of fractional order in numpy (power
+series below ``x = 12``, Hankel's asymptotic series above, then upward recurrence, which is
+stable for ``x`` above the order). The solver uses it for :func:`inner_table` only: the
+projections on the inner modes, ``x = l pi`` from ``x = 0`` on, once per series length
+(cached). The outer modes' transforms (``x = k_n s > 0``, ~1e5 per hull) are formed in
+the compiled kernels (:mod:`.kernels`, :mod:`.series_kernels`) from the same series.
 
 References
 ----------
@@ -164,18 +168,6 @@ def cosine_transform(x, counts):
     out[~small] = large
     out *= pref
     return out.reshape(x.shape + (lam_all.size,))
-
-
-def cosh_transform(x, x_ref, counts):
-    """``int_0^1 q(t) cosh(x t) dt / cosh(x_ref)`` (``x <= x_ref``), overflow-free.
-
-    Uses ``I_mu(x) = ive(mu, x) e^x`` and ``e^x / cosh(x_ref) = 2 e^(x - x_ref) / (1 + e^(-2 x_ref))``.
-    """
-    lam, p, pref = _family_constants(counts)
-    xx = np.asarray(x, dtype=float)[..., None]
-    xr = np.asarray(x_ref, dtype=float)[..., None]
-    scale = 2.0 * np.exp(xx - xr) / (1.0 + np.exp(-2.0 * xr))
-    return pref * (-1.0) ** p * special.ive(lam + 2 * p, xx) / xx**lam * scale
 
 
 @lru_cache(maxsize=8)

@@ -1,12 +1,21 @@
-"""Inner series of the batched cylinder solver (the region under the hull), and the Gram sums.
+"""Inner series of the batched cylinder solver (the region under the hull) and its Gram sums.
 
-Split from :mod:`.analytic_batch` (which re-exports :func:`_inner_grams`): the numpy
-reference :func:`_inner_grams_numpy` and the compiled path :func:`_inner_grams`, whose
-vectors and weights come from :func:`.kernels.inner_vectors` (the same operations in the same order;
-~45 numpy calls on (nc, 800) arrays, with ``I_1/I_0``, replaced by one call: 0.57 -> 0.25 ms
-for one hull, measured on a 2-core AMD EPYC). The Gram products stay BLAS calls in the
-reference's memory layout: their bottom-row sums cancel to ~1e-7 of their terms, so another
-summation order would move the results by ~1e-8.
+Under the hull (gap ``s``) the vertical modes are ``Y_l = cos(l pi u / s) / M_l``
+(``M_0 = sqrt(s)``, ``M_l = sqrt(s/2)``, eigenvalues ``lam_l = l pi / s``) and the radial
+functions ``I_m(lam_l r)/I_m(lam_l a)``. The vector of mode ``l`` is
+``e_l = [W_p, Y_l(s) bottom_l, Qh_l, Qp_l]``: ``W_pl = int q_p Y_l`` (the edge basis,
+:func:`.edge.inner_table`), ``bottom_l = int_0^a I_m(lam r)/I_m(lam a) r^(m+1) dr``
+(``a^2/2``, ``a^3/4`` for l = 0; ``a^(m+1) I_{m+1}/I_m / lam`` else), and ``Qh, Qp`` the
+projections of the heave and pitch particular solutions' radial velocity on ``Y_l``; the
+Gram sum is ``sum_l e_l e_l^T / rho_l'``, ``rho_l' = lam I_m'(lam a)/I_m(lam a)``, with the
+remainder estimate of :func:`.series.remainder_window`. The constant mode of m = 0
+(``rho_0' = 0``) is left out (its coefficient is an unknown of the heave system); for
+m = 1 it adds ``a e_0 e_0^T``.
+
+The vectors and weights come from the compiled :func:`.kernels.inner_vectors`; the Gram
+products are BLAS calls in the layout ``e`` (nc, L, P+3), one product per hull: the sums of
+the bottom row cancel to ~1e-7 of their terms, so another summation order would move the
+results by ~1e-8.
 """
 
 from __future__ import annotations
@@ -15,89 +24,55 @@ from functools import lru_cache
 
 import numpy as np
 
-from fowt_mdo.physics.hydrodynamics import bessel_batch, edge, kernels
+from fowt_mdo.physics.hydrodynamics import bessel_batch, bessel_tables, edge, kernels
+
+_NO_RATIOS = np.empty((0, 0))
 
 
-def _gram(vectors, weight):
-    """``sum_n w_n v_n v_n^T`` as :func:`.analytic._gram`: vectors (..., n, K), weight (..., n)."""
+def gram(vectors, weight):
+    """``sum_n w_n v_n v_n^T``: vectors (..., n, K), weight (..., n) -> (..., K, K)."""
     return np.swapaxes(vectors * weight[..., None], -1, -2) @ vectors
 
 
-def _gram_with_remainder(vectors, weight, window, zeta):
-    """:func:`.analytic._gram_with_remainder` for vectors (..., n, K), with the window and
-    zeta factors of :func:`_remainder_window`."""
+def gram_with_remainder(vectors, weight, window, zeta):
+    """:func:`gram` plus the remainder estimate, with the window and zeta factors of
+    :func:`.series.remainder_window`, for vectors (..., n, K)."""
     start, n_pow, n_win = window
     scaled = vectors[..., start:, :] * n_pow.T
-    coef = _gram(scaled, weight[..., start:] * n_win) / n_win.size
-    return _gram(vectors, weight) + coef * zeta
-
-
-def _inner_grams(tab, a, s):
-    """:func:`_inner_grams_numpy` with its vectors and weights from the compiled
-    :func:`.kernels.inner_vectors` (the same operations in the same order; the Gram products stay
-    BLAS calls in the same layout): 0.57 -> 0.2 ms for a single hull. Radii below ~4e-5 of
-    the gap (``K_1/K_0`` arguments below the fitted octaves) take the numpy path."""
-    n_series, counts = tab.opts["n_series"], tab.opts["n_edge"]
-    if np.pi * a.min() / s.max() < 2.0 ** (bessel_batch._FIT_OCTAVES[0]):
-        return _inner_grams_numpy(tab, a, s)
-    n_p = sum(counts)
-    l_pi, sign = _inner_constants(n_series)
-    e = [np.empty((a.size, n_series, n_p + 3)) for _ in (0, 1)]
-    weights = [np.empty((a.size, n_series - 1)) for _ in (0, 1)]
-    kernels.inner_vectors(a, s, l_pi, sign, edge.inner_table(n_series, counts),
-                          *bessel_batch._compiled_ratio_constants("i", -1.0), *e, *weights)
-    out = []
-    for m in (0, 1):
-        gram = _gram_with_remainder(e[m][:, 1:], weights[m], tab.inner_window, tab.inner_zeta)
-        e0 = e[m][:, 0].copy()
-        if m == 1:
-            gram = gram + e0[:, :, None] * e0[:, None, :] * a[:, None, None]
-        out.append((gram, e0))
-    return out
+    coef = gram(scaled, weight[..., start:] * n_win) / n_win.size
+    return gram(vectors, weight) + coef * zeta
 
 
 @lru_cache(maxsize=4)
 def _inner_constants(n_series):
-    """``l pi`` and ``(-1)^l``, l < n_series, as :func:`_inner_grams_numpy` forms them."""
+    """``l pi`` and ``(-1)^l``, l < n_series."""
     l_idx = np.arange(n_series)
     return l_idx * np.pi, 1.0 - 2.0 * (l_idx % 2)
 
 
-def _inner_grams_numpy(tab, a, s):
-    """Inner Gram and ``e_0`` for m = 0 and 1 as :func:`.analytic._inner_grams`, batched:
-    (nc, P+3, P+3) and (nc, P+3).
+def inner_grams(tab, a, s):
+    """Inner Gram (nc, P+3, P+3) and ``e_0`` (nc, P+3) for m = 0 and 1 of the hulls (radius
+    ``a``, gap ``s``) at the depth of the tables ``tab`` (:func:`.series.depth_tables`).
 
-    The same operations in the same order and memory layout (``e`` as (nc, L, P+3), one
-    product per hull): the sums of its bottom row cancel to ~1e-7 of their terms, so any
-    other summation order moves the results by ~1e-8 (measured with a reformulation as
-    products with hull-independent profiles, 0.2 ms per hull faster).
+    ``I_1/I_0`` of arguments below the fitted octaves (``pi a / s < 2^-13``, radii below
+    ~4e-5 of the gap) comes from :func:`.bessel_batch.i1_over_i0` (scipy's values there).
     """
     n_series, counts = tab.opts["n_series"], tab.opts["n_edge"]
     n_p = sum(counts)
-    l_idx = np.arange(n_series)
-    sign = 1.0 - 2.0 * (l_idx % 2)
-    sc, ac = s[:, None], a[:, None]
-    lam = l_idx * np.pi / sc
-    m_norm = np.where(l_idx == 0, np.sqrt(sc), np.sqrt(sc / 2.0))
-    mean = np.where(l_idx == 0, sc / m_norm, 0.0)
-    lam_safe = np.where(l_idx == 0, 1.0, lam)
-    moment2 = np.where(l_idx == 0, sc**3 / 3.0, 2.0 * sc * sign / lam_safe**2) / m_norm
-    x = lam[:, 1:] * ac
-    r = bessel_batch.i1_over_i0(x)
-    next_ratio, dlog = (r, 1.0 / r - 2.0 / x), (x * r, x / r - 1.0)
-    e = np.empty((a.size, n_series, n_p + 3))
-    e[:, :, :n_p] = s[:, None, None] * edge.inner_table(n_series, counts) / m_norm[:, :, None]
-    e[:, :, n_p + 1] = -ac / (2.0 * sc) * mean
-    e[:, :, n_p + 2] = -(moment2 - 0.75 * ac * ac * mean) / (2.0 * sc)
+    l_pi, sign = _inner_constants(n_series)
+    given = _NO_RATIOS
+    if bessel_tables.below_fitted_octaves(l_pi[1] / s.max() * a.min()):
+        given = bessel_batch.i1_over_i0(l_pi[1:] / s[:, None] * a[:, None])
+    e = [np.empty((a.size, n_series, n_p + 3)) for _ in (0, 1)]
+    weights = [np.empty((a.size, n_series - 1)) for _ in (0, 1)]
+    kernels.inner_vectors(a, s, l_pi, sign, edge.inner_table(n_series, counts),
+                          *bessel_tables.compiled_ratio_constants("i", -1.0), given, *e,
+                          *weights)
     out = []
     for m in (0, 1):
-        bottom = np.empty_like(lam)
-        bottom[:, 0] = a**2 / 2.0 if m == 0 else a**3 / 4.0
-        bottom[:, 1:] = ac ** (m + 1) * next_ratio[m] / lam[:, 1:]
-        e[:, :, n_p] = sign / m_norm * bottom
-        gram = _gram_with_remainder(e[:, 1:], ac / dlog[m], tab.inner_window, tab.inner_zeta)
-        e0 = e[:, 0].copy()
+        g = gram_with_remainder(e[m][:, 1:], weights[m], tab.inner_window, tab.inner_zeta)
+        e0 = e[m][:, 0].copy()
         if m == 1:
-            gram = gram + e0[:, :, None] * e0[:, None, :] * a[:, None, None]
-        out.append((gram, e0))
+            g = g + e0[:, :, None] * e0[:, None, :] * a[:, None, None]
+        out.append((g, e0))
     return out

@@ -1,40 +1,31 @@
-"""Compiled (numba) kernel of the batched cylinder solver: the outer Gram sums of one section.
+"""Compiled (numba) kernels of the batched cylinder solver: the outer Gram sums of one
+section, the inner series' vectors and the radial ratio ``K_1/K_0`` or ``I_1/I_0``.
 
-The numpy :func:`.analytic_batch._section_grams_numpy` spends ~2 ms of the ~3.2 ms per hull
-(300 hulls, 80 frequencies, 200 m) in about forty numpy passes over blocks of (hull, row,
-mode) points: the edge transforms of ``k_n s`` (:mod:`.bessel_batch`), the side-wall
-integrals, ``K_1/K_0`` of ``k_n a``, the weights ``1/R_n'`` and the Gram products.
-:func:`section_grams` does all of it per mode over blocks of :data:`LANES` (hull, row) lanes,
-with the same formulas in the same operation order as the numpy code (no fast-math: no
-contraction to FMA, no reassociation):
+:func:`section_grams` forms, per mode over blocks of :data:`LANES` (hull, row) lanes, the
+mode vectors ``b_n = [V_p, wall0, wall1]`` of the evanescent modes, the weights ``1/R_n'``
+and the Gram sums ``sum_n (b_n w_n) b_n^T`` (see :mod:`.analytic_batch`):
 
-- Hankel's expansion (``x >= 12``) with the truncations of :func:`.bessel_batch._hankel_start`
-  and the upward recurrence of :func:`.bessel_batch.cosine_transform`; the power-series values
-  (``x < 12``, a few modes per row) written over them, as in the numpy code: formed inside
-  :func:`section_grams_hulls` by :func:`.series_kernels.series_transform` (the numpy
-  reference path computes them with :func:`.bessel_batch.series_transform`);
-- ``sin x, cos x`` from the C library (numpy's ``np.sin``, ``np.cos`` in the numpy path);
-- ``K_1/K_0`` from the fitted pieces of :func:`.bessel_batch._fitted_ratio` below 15 (``frexp``
-  from the bits) and the ratio of the asymptotic series above; below the fitted octaves
-  (``k_n a < 2^-13``: a radius below ~1e-4 of the depth) the caller passes scipy's values;
-- the Gram sums ``sum_n (b_n w_n) b_n^T`` accumulated in mode order (BLAS summed in its own
-  order: the Gram matrices differ by ~2e-16 of their largest entry, the far tail's 592-mode
-  sums by ~1.6e-15), only the upper triangle, mirrored (symmetric in exact arithmetic); the
-  far-tail remainder of :func:`.analytic._gram_with_remainder` in the same pass.
+- the edge transforms of ``k_n s`` (:mod:`.edge`) by Hankel's expansion (``x >= 12``: terms
+  k <= 5 everywhere, k = 6..9 below ``x = 60``) and the upward recurrence
+  ``J_{mu+1} = (2 mu / x) J_mu - J_{mu-1}``; the power-series values (``x < 12``, a few
+  modes per row) written over them, formed inside :func:`section_grams_hulls` by
+  :func:`.series_kernels.series_transform`;
+- ``sin x, cos x`` from the C library; the side-wall integrals of :mod:`.analytic_batch`;
+- ``K_1/K_0`` from the fitted pieces of :mod:`.bessel_tables` below 15 (``frexp`` from the
+  bits) and the ratio of the asymptotic series above; below the fitted octaves
+  (``k_n a < 2^-13``) the caller passes the values (``ratio_given``);
+- the Gram sums accumulated in mode order, :data:`MC` modes per load and store of an
+  accumulator, only the upper triangle, mirrored (symmetric in exact arithmetic); the
+  far-tail remainder (a Kummer-type estimate, :func:`.series.remainder_window`) in the
+  same pass.
 
-Measured (2-core AMD EPYC, znver1): 205 ns per point against ~300 ns in numpy; the solve
-went from 3.2 to 2.7 ms per hull (300 hulls) and, with the cached depth tables, from 10 to
-6.6 ms for one hull. LLVM vectorises few of the lane loops (gathers of the section tables
-and the alias checks between the work rows defeat it), and the Gram accumulation through
-memory cost ~64 ns a point (0.46 of 1.29 ms per hull); the terms of :data:`MC` = 4 modes
-are now added per load and store of an accumulator, still in mode order (the same
-sums): 1.29 -> 1.17 ms per hull for the kernel (MC = 8 and flat accumulator rows
-measured slower). Pre-gathered lane tables and a register-blocked product are the next
-steps. Every lane is computed alone, so the results do not depend on the chunking
-or order of the hulls. ``cache=True`` stores the compiled code in ``__pycache__``: the first
-call in a new environment compiles it (22 s since :func:`section_grams_hulls`, :func:`inner_vectors`
-and :mod:`.series_kernels` were added), later processes load it (the first
-solve of a process 0.55-0.7 s, most of it loading).
+No fast-math (no contraction to FMA, no reassociation). Every lane is computed alone, so
+the results do not depend on the chunking or order of the hulls. The numpy formulation of
+these sums (blocks of points, BLAS products) is the tests' oracle
+(``tests/oracles/hydro_numpy.py``): the Gram matrices agree to ~2e-16 of their largest
+entry, the far tail's 592-mode sums to ~1.6e-15. ``cache=True`` stores the compiled code
+in ``__pycache__``: the first call in a new environment compiles it, later processes load
+it (``benchmarks/history_physics.md``).
 """
 
 from __future__ import annotations
@@ -44,11 +35,11 @@ import math
 import numpy as np
 from numba import njit
 
-from fowt_mdo.physics.hydrodynamics import bessel_batch as bb
+from fowt_mdo.physics.hydrodynamics import bessel_tables as bt
 from fowt_mdo.physics.hydrodynamics import edge, series_kernels
 
-_OCT_LO, _OCT_HI = bb._FIT_OCTAVES
-_PIECES = bb._FIT_PIECES
+_OCT_LO, _OCT_HI = bt.FIT_OCTAVES
+_PIECES = bt.FIT_PIECES
 _MANTISSA = np.int64(0x000FFFFFFFFFFFFF)
 _HALF_EXPONENT = np.int64(1022 << 52)
 _X_SERIES = edge._X_SERIES
@@ -59,7 +50,7 @@ LANES = 32
 
 @njit(cache=True, inline="always")
 def _horner(c, t):
-    """``bessel_batch._horner`` for a 1-D array of coefficients, highest power first."""
+    """``sum_k c_k t^k`` for a 1-D array of coefficients, highest power first."""
     total = c[0] * t
     total += c[1]
     for i in range(2, c.size):
@@ -189,7 +180,7 @@ def section_grams(lane_a, lane_s, lane_gap, lane_pow, lane_base, k, inv_k, c, si
                   series_values, lane_series, ratio_table, ratio_num, ratio_den, ratio_given,
                   tail_start, tail_pow, tail_pow_win, tail_zeta, g0, g1):
     """Gram sums of one section, written to ``g0`` (lanes, P, P) and ``g1`` (lanes, P+2, P+2);
-    see :func:`.analytic_batch._section_grams`.
+    see :func:`.analytic_batch.section_grams`.
 
     A lane is a (hull, row) pair, ``lane = hull * rows + row``: ``lane_a, lane_s, lane_gap``
     its radius, gap and ``h - s``, ``lane_pow`` (2, lanes) ``s^(1/2 - lam)``, ``lane_base`` the
@@ -275,8 +266,7 @@ def section_grams_hulls(a, s, depth, s_pow, rows, k, inv_k, c, sin_h, cos_h, amp
                         tail_zeta, g0, g1):
     """:func:`section_grams` for the hulls ``a, s`` (``s_pow`` (nc, 2) ``s^(1/2 - lam)``):
     the lane tables and the power-series values of the points ``k s < 12``
-    (:func:`.series_kernels.series_transform`) formed here, in the numpy code's arithmetic
-    (:func:`.analytic_batch._section_series`), instead of in some twenty numpy calls."""
+    (:func:`.series_kernels.series_transform`, scale ``c_n s``) formed here."""
     nc = a.size
     n_pts = rows * modes
     n_lanes = nc * rows
@@ -323,7 +313,7 @@ def section_grams_hulls(a, s, depth, s_pow, rows, k, inv_k, c, sin_h, cos_h, amp
 
 @njit(cache=True, inline="always")
 def _ratio_value(xi, table, num, den):
-    """:func:`.bessel_batch._ratio` of one ``0 < x`` (above the fitted octaves)."""
+    """``K_1/K_0`` or ``I_1/I_0`` (by the tables) of one ``x`` above the fitted octaves."""
     if xi < 15.0:
         mantissa, exponent = math.frexp(xi)
         u = (mantissa - 0.5) * (2 * _PIECES)
@@ -336,10 +326,10 @@ def _ratio_value(xi, table, num, den):
 
 @njit(cache=True)
 def bessel_ratio(x, table, num, den, out):
-    """:func:`.bessel_batch._ratio` of positive ``x`` (any shape, C order) into ``out``:
-    the fitted pieces ``table`` (pieces, degree + 1) below 15, ``num / den`` (Horner, in
-    ``1/x``) above; the caller handles arguments below the fitted octaves (scipy's values).
-    The same operations in the same order (equal to a few ulp, ``tests/test_hydro_analytic.py``)."""
+    """``K_1/K_0`` or ``I_1/I_0`` of positive ``x`` (any shape, C order) into ``out``: the
+    fitted pieces ``table`` (pieces, degree + 1) below 15, ``num / den`` (Horner, in ``1/x``)
+    above (:func:`.bessel_tables.compiled_ratio_constants`); the caller handles arguments
+    below the fitted octaves (:func:`.bessel_batch.k1_over_k0`)."""
     xf = x.ravel()
     of = out.ravel()
     for i in range(xf.size):
@@ -347,11 +337,14 @@ def bessel_ratio(x, table, num, den, out):
 
 
 @njit(cache=True)
-def inner_vectors(a, s, l_pi, sign, table, r_table, r_num, r_den, e0, e1, w0, w1):
-    """Vectors ``e`` (nc, L, P+3) of m = 0 and 1 (``e0, e1``) and the weights ``a / dlog``
-    (nc, L-1) of :func:`.analytic_batch._inner_grams_numpy`, element by element in its
-    arithmetic (``l_pi = l pi``, ``sign = (-1)^l``, ``table`` (L, P) :func:`.edge.inner_table`,
-    ``I_1/I_0`` by the ``r_*`` tables): ~45 numpy calls, 0.3 ms of a single-hull solve."""
+def inner_vectors(a, s, l_pi, sign, table, r_table, r_num, r_den, r_given, e0, e1, w0, w1):
+    """Vectors ``e_l`` (nc, L, P+3) of the inner series for m = 0 and 1 (``e0, e1``) and the
+    weights ``a / (x I_m'/I_m)`` (nc, L-1) (:func:`.inner_batch.inner_grams`).
+
+    ``l_pi = l pi``, ``sign = (-1)^l``, ``table`` (L, P) :func:`.edge.inner_table`;
+    ``I_1/I_0`` of ``x = l pi a / s`` by the ``r_*`` tables, or from ``r_given`` (nc, L-1)
+    where it is not empty (arguments below the fitted octaves).
+    """
     n_l, n_p = table.shape
     for c in range(a.size):
         sc, ac = s[c], a[c]
@@ -368,7 +361,10 @@ def inner_vectors(a, s, l_pi, sign, table, r_table, r_num, r_den, e0, e1, w0, w1
                 mean = 0.0
                 moment2 = 2.0 * sc * sign[l] / (lam * lam) / m_norm
                 x = lam * ac
-                r = _ratio_value(x, r_table, r_num, r_den)
+                if r_given.size:
+                    r = r_given[c, l - 1]
+                else:
+                    r = _ratio_value(x, r_table, r_num, r_den)
                 bottom0 = ac * r / lam
                 bottom1 = (ac * ac) * (1.0 / r - 2.0 / x) / lam
                 w0[c, l - 1] = ac / (x * r)

@@ -1,15 +1,19 @@
 """Compiled (numba) power series of the batched cylinder solver's edge transforms.
 
-:func:`.bessel_batch._families_by_series` (``J_{lam+2p}(x)/x^lam`` below ``x = 12`` for the
-outer sections, ``I_{lam+2p}(x)/x^lam`` below 30 for the propagating mode) and
-:func:`.bessel_batch._ive_large` (the asymptotic ``I_mu e^-x`` above 30) cost a single-hull
-solve ~1.6 ms in numpy (80 frequencies, 200 m): some 70 Horner passes over small arrays of
-2 x 2 x N values and the 14-step downward recurrence, each a numpy call of ~1.5 us whatever
-its size. :func:`families_by_series` and :func:`ive_large` are the same formulas, point by
-point, in the numpy code's operation order (no fast-math: no FMA contraction, no
-reassociation; powers by ``pow`` as numpy's), so the values are the same to a few ulp
-(identical where numpy's ``pow`` is the C library's; ``tests/test_hydro_analytic.py`` states
-the bounds). Exponentials stay in numpy.
+- :func:`families_by_series`: ``J_{lam+2p}(x)/x^lam`` (below ``x = 12``, the outer sections)
+  or ``I_{lam+2p}(x)/x^lam`` (below 30, the propagating mode) of every basis function, from
+  the power series ``(x/2)^j 2^-lam sum_k (+-x^2/4)^k / (k! Gamma(mu+k+1))`` (``mu = lam + j``)
+  at the two highest orders of every family, then the downward recurrence
+  ``f_{mu-1} = (2 mu / x) f_mu -+ f_{mu+1}`` (stable for ``J``, ``+`` for ``I``);
+- :func:`series_transform`: the edge transform ``scale int_0^1 q(t) cos(x t) dt`` from it;
+- :func:`ive_large`: ``I_{lam+2p}(x) e^-x / x^lam`` above 30 from the asymptotic series
+  (DLMF 10.40.1) at ``lam`` and ``lam + 1`` and the upward recurrence
+  ``I_{mu+1} = I_{mu-1} - (2 mu / x) I_mu``.
+
+Coefficient tables from :mod:`.bessel_tables`. Point by point, no fast-math (no FMA
+contraction, no reassociation), powers by ``pow``; the numpy formulation of the same
+operations is the tests' oracle (``tests/oracles/hydro_numpy.py``), equal to a few ulp
+(``tests/test_hydro_analytic.py`` states the bounds). Exponentials stay in numpy.
 """
 
 from __future__ import annotations
@@ -23,10 +27,11 @@ BLOCK = 64
 
 @njit(cache=True)
 def families_by_series(x, table, lams, counts, two_pow, sign, out):
-    """:func:`.bessel_batch._families_by_series` of 1-D ``x`` into ``out`` (P, N).
+    """``J_{lam+2p}(x)/x^lam`` (sign -1) or ``I_{lam+2p}(x)/x^lam`` (+1) of 1-D ``x`` into
+    ``out`` (P, N).
 
     ``table`` (n_terms, 2, families) the power-series coefficients of
-    :func:`.bessel_batch._series_table` (highest power first), ``lams`` and ``counts`` per
+    :func:`.bessel_tables.series_table` (highest power first), ``lams`` and ``counts`` per
     family, ``two_pow`` their ``2^-lam``, ``sign`` -1 for ``J``, +1 for ``I``.
     """
     n_terms = table.shape[0]
@@ -86,8 +91,8 @@ def families_by_series(x, table, lams, counts, two_pow, sign, out):
 
 @njit(cache=True)
 def series_transform(x, table, lams, counts, two_pow, pref, scale, out):
-    """:func:`.bessel_batch.series_transform`: ``scale int_0^1 q(t) cos(x t) dt`` (P, N) of
-    1-D ``0 < x < 12``, written to ``out``."""
+    """``scale int_0^1 q(t) cos(x t) dt`` (P, N) of 1-D ``0 < x < 12``, written to ``out``
+    (``pref`` the transform prefactors of :func:`.edge._family_constants`)."""
     families_by_series(x, table, lams, counts, two_pow, -1.0, out)
     for p in range(out.shape[0]):
         for i in range(x.size):
@@ -96,8 +101,9 @@ def series_transform(x, table, lams, counts, two_pow, pref, scale, out):
 
 @njit(cache=True)
 def ive_large(x, c0, c1, lams, counts, out):
-    """:func:`.bessel_batch._ive_large` into ``out`` (P, N): ``c0, c1`` (families, terms) the
-    alternating Hankel coefficients of orders ``lam`` and ``lam + 1``, lowest power first."""
+    """``I_{lam+2p}(x) e^-x / x^lam`` of 1-D ``x >= 30`` into ``out`` (P, N): ``c0, c1``
+    (families, terms) the alternating Hankel coefficients of orders ``lam`` and ``lam + 1``,
+    lowest power first (:func:`.bessel_tables.ive_constants`)."""
     n_terms = c0.shape[1]
     for i in range(x.size):
         y = 0.125 / x[i]
@@ -105,7 +111,7 @@ def ive_large(x, c0, c1, lams, counts, out):
         inv_x = 1.0 / x[i]
         col = 0
         for f in range(lams.size):
-            h0 = c0[f, n_terms - 1] * y      # _horner of the reversed coefficients
+            h0 = c0[f, n_terms - 1] * y      # Horner, highest power first
             h0 += c0[f, n_terms - 2]
             h1 = c1[f, n_terms - 1] * y
             h1 += c1[f, n_terms - 2]

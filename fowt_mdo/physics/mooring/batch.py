@@ -1,33 +1,31 @@
 """Batched line solves of the mooring block: every line of every design in one call.
 
-``fowt_mdo.physics.mooring.system`` hands this module flat arrays of lines (all designs x all groups) and
-gets back flat arrays of fairlead forces, 3x3 stiffnesses and tensions, or of unstretched
-lengths for a pretension. Two engines, chosen by ``line_solver``, give the same physics:
+:mod:`.system` hands this module flat arrays of lines (all designs x all groups) and gets
+back flat arrays of fairlead forces, 3x3 stiffnesses and tensions, or of unstretched
+lengths for a pretension. Two engines, chosen by ``line_solver``, solve the catenary:
 
 ``"numpy"``
-    :mod:`fowt_mdo.physics.mooring.catenary`, the vectorised elastic catenary (one call for all lines;
-    agrees with MoorPy to ~1e-10 of the tension). The length for a pretension comes from
-    a vectorised safeguarded Newton iteration on ``ln T_F(L) = ln T_0`` (below).
+    :mod:`.catenary`, the compiled elastic catenary (one call for all lines; agrees with
+    MoorPy to ~1e-10 of the tension).
 ``"moorpy"``
-    :func:`fowt_mdo.physics.mooring.lines.solve_line` and
-    :func:`fowt_mdo.physics.mooring.lines.length_for_pretension`, MoorPy's catenary one line at
-    a time (the reference; also the path of ``build_system`` and the equilibrium check).
+    MoorPy's catenary one line at a time (:func:`.lines.solve_line`,
+    :func:`.lines.moorpy_catenaries`): the reference the tests compare the other with, and
+    the lines of :func:`.system.build_system`.
 
-Length for a pretension (numpy)
--------------------------------
-Vertical lines (``X < VERTICAL_RATIO Z``) use the closed form
-:func:`fowt_mdo.physics.mooring.lines.tendon_length` and need ``T_0 > w L``; other lines need
-``T_0`` above the hanging weight ``w L_hang`` (:func:`fowt_mdo.physics.mooring.lines.
-hanging_length`), exactly as on the MoorPy path. Then, for all unfinished lines at once,
-Newton on ``g(L) = ln T_F(L) - ln T_0`` inside the bracket ``[0, X + L_hang]``
-narrowed by the signs of ``g`` seen so far (a step leaving it is replaced by bisection),
-each iterate one warm-started :func:`fowt_mdo.physics.mooring.catenary.solve`. The slope is analytic: at
-fixed ends, ``d(H, V)/dL = -k d(X, Z)/dL`` with the in-plane stiffness ``k`` and, at
-fixed tensions, ``dX/dL = H/T_A + H/EA``, ``dZ/dL = V_A/T_A + V_A/EA`` (``V_A =
-max(V - w L, 0)``, ``T_A = |(H, V_A)|``; touchdown: ``dX/dL = 1 + H/EA``,
+Length for a pretension (both engines)
+--------------------------------------
+Vertical lines (``X < VERTICAL_RATIO Z``) use the closed form :func:`.lines.tendon_length`
+and need ``T_0 > w L``; other lines need ``T_0`` above the hanging weight ``w L_hang``
+(:func:`.lines.hanging_length`). Then, for all unfinished lines at once, Newton on
+``g(L) = ln T_F(L) - ln T_0`` inside the bracket ``[0, X + L_hang]`` narrowed by the signs
+of ``g`` seen so far (a step leaving it is replaced by bisection), each iterate one
+warm-started catenary solve of the engine, until ``|g| < LENGTH_RTOL``. The slope is
+analytic: at fixed ends, ``d(H, V)/dL = -k d(X, Z)/dL`` with the in-plane stiffness ``k``
+and, at fixed tensions, ``dX/dL = H/T_A + H/EA``, ``dZ/dL = V_A/T_A + V_A/EA``
+(``V_A = max(V - w L, 0)``, ``T_A = |(H, V_A)|``; touchdown: ``dX/dL = 1 + H/EA``,
 ``dZ/dL = 0``), so ``d ln T_F/dL = (H dH/dL + V dV/dL)/T_F^2``. Start: the inverse
-catenary touching down [J 2-38, closed form] where it is consistent (``V <= w L``), else
-a taut string with parabolic sag carrying the mean tension ``T_0 - w Z/2``.
+catenary touching down [J 2-38, closed form] where it is consistent (``V <= w L``), else a
+taut string with parabolic sag carrying the mean tension ``T_0 - w Z/2``.
 
 References
 ----------
@@ -44,13 +42,10 @@ import numpy as np
 
 from fowt_mdo.physics.mooring import catenary
 from fowt_mdo.physics.mooring.lines import (
-    HANGING_MARGIN,
-    LENGTH_RTOL,
-    MAX_LENGTH_ITER,
     VERTICAL_RATIO,
     hanging_length,
     hanging_weight_reason,
-    length_for_pretension,
+    moorpy_catenaries,
     slack_tendon_reason,
     solve_line,
     straight_spring,
@@ -61,10 +56,27 @@ logger = logging.getLogger(__name__)
 
 #: names of the line solvers (engines) of the mooring block
 LINE_SOLVERS = ("numpy", "moorpy")
+#: tolerance on ln(T_F/T_0) of the unstretched length that gives the pretension, and the
+#: iteration limit
+LENGTH_RTOL = 1.0e-9
+MAX_LENGTH_ITER = 60
+#: relative margin of the pretension above the hanging weight for a catenary to exist
+HANGING_MARGIN = 1.0e-9
+
+
+def _numpy_catenaries(span, height, length, lt, h0, v0) -> dict:
+    """The compiled catenary of ``m`` lines (``"numpy"`` engine of the length iteration)."""
+    return catenary.solve(span=span, height=height, length=length, ea=lt["EA"], w=lt["w"],
+                          h0=h0, v0=v0)
+
+
+#: the catenary of each engine for the length iteration: (span, height, length, lt, h0, v0)
+#: -> dict with h, v, tension, k, ok, slack
+_CATENARIES = {"numpy": _numpy_catenaries, "moorpy": moorpy_catenaries}
 
 
 class LineBatch(NamedTuple):
-    """Static solutions of ``m`` lines (global axes), as :class:`mooring_lines.LineSolution`."""
+    """Static solutions of ``m`` lines (global axes), as :class:`.lines.LineSolution`."""
 
     force: np.ndarray        #: (m, 3) force of each line on its fairlead [N]
     stiffness: np.ndarray    #: (m, 3, 3) -d force / d fairlead position [N/m]
@@ -148,10 +160,6 @@ def lengths_for_pretension(xf, zf, pretension, lt, line_solver):
     """
     check_line_solver(line_solver)
     xf, zf, t0 = (np.asarray(a, float) for a in (xf, zf, pretension))
-    if line_solver == "moorpy":
-        rows = [length_for_pretension(x, z, t, lt) for x, z, t in zip(xf, zf, t0)]
-        return (np.array([r[0] for r in rows], float), np.array([r[1] for r in rows], float),
-                [r[2] for r in rows])
     ea, w = lt["EA"], lt["w"]
     chord = np.hypot(xf, zf)
     length, v_fair = chord / (1.0 + t0 / ea), t0 * zf / chord
@@ -169,7 +177,8 @@ def lengths_for_pretension(xf, zf, pretension, lt, line_solver):
         reason[i] = hanging_weight_reason(t0[i], w * hang[i], lt)
     todo = np.flatnonzero(~vertical & ~too_low)
     if todo.size:
-        ell, v, fail = _length_newton(xf[todo], zf[todo], t0[todo], lt, xf[todo] + hang[todo])
+        ell, v, fail = _length_newton(xf[todo], zf[todo], t0[todo], lt, xf[todo] + hang[todo],
+                                      _CATENARIES[line_solver])
         ok = fail == ""
         length[todo[ok]], v_fair[todo[ok]] = ell[ok], v[ok]
         for j in np.flatnonzero(~ok):
@@ -206,13 +215,14 @@ def _log_tension_slope(sol, length, lt):
     return (h * dh + v * dv) / (h * h + v * v)
 
 
-def _length_newton(xf, zf, t0, lt, l_slack):
-    """Vectorised safeguarded Newton on ``ln T_F(L) = ln T_0`` (module docstring).
+def _length_newton(xf, zf, t0, lt, l_slack, catenaries):
+    """Vectorised safeguarded Newton on ``ln T_F(L) = ln T_0`` (module docstring), each
+    iterate one call of ``catenaries`` (an engine of :data:`_CATENARIES`).
 
     Returns the lengths, the vertical fairlead tensions and an error string per line
     ('' where converged).
     """
-    ea, w = lt["EA"], lt["w"]
+    ea = lt["EA"]
     m = xf.size
     chord = np.hypot(xf, zf)
     length = _length_guess(xf, zf, t0, lt)
@@ -226,8 +236,7 @@ def _length_newton(xf, zf, t0, lt, l_slack):
         if active.size == 0:
             break
         a = active
-        sol = catenary.solve(span=xf[a], height=zf[a], length=length[a], ea=ea, w=w,
-                             h0=h0[a], v0=v0[a])
+        sol = catenaries(xf[a], zf[a], length[a], lt, h0[a], v0[a])
         with np.errstate(divide="ignore", invalid="ignore"):
             gap = np.log(sol["tension"] / t0[a])
         done = sol["ok"] & (np.abs(gap) < LENGTH_RTOL)

@@ -79,10 +79,9 @@ Hard cases
 Implementation
 --------------
 :func:`solve` and :func:`fairlead_force_and_stiffness` run the compiled per-line kernel
-:mod:`fowt_mdo.physics.mooring.catenary_kernel` (the numpy code kept as its reference,
-``tests/oracles/catenary_numpy.py``, agrees with it to a few ulp of the line's force scale;
-figures there): ~30 us instead of ~1 ms for
-the 4 lines of one design, 1.0 instead of 2.6 ms for 1024 lines.
+:mod:`fowt_mdo.physics.mooring.catenary_kernel` (which defines the iteration's constants
+``STEP_SHRINK``, ``H_FLOOR``, ``SERIES_X``, ``GUESS_ITER``); its numpy formulation is the tests' oracle
+(``tests/oracles/catenary_numpy.py``).
 
 References
 ----------
@@ -103,6 +102,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from fowt_mdo.physics.mooring import catenary_kernel as ck
+from fowt_mdo.physics.mooring.catenary_kernel import REGIMES
 
 logger = logging.getLogger(__name__)
 
@@ -110,16 +110,6 @@ logger = logging.getLogger(__name__)
 DEFAULT_TOL = 1.0e-10
 #: default Newton iteration limit
 DEFAULT_MAXITER = 50
-#: a Newton step is shortened so that H and V keep at least this fraction of their value
-STEP_SHRINK = 0.1
-#: floor of H / V where the anchor end carries no vertical load (touchdown)
-H_FLOOR = 1.0e-15
-#: below this argument log1p(x)/x is replaced by its series 1 - x/2 + x^2/3
-SERIES_X = 1.0e-6
-#: Newton steps of each of the two initial guesses (sagging string, touchdown)
-GUESS_ITER = 3
-#: names of the line states returned in ``regime``
-REGIMES = ("suspended", "touchdown", "slack", "infeasible")
 _REGIME_NAMES = np.array(REGIMES)  # indexed by the kernel's regime codes
 
 
@@ -206,14 +196,11 @@ def fairlead_force_and_stiffness(*, anchor: ArrayLike, fairlead: ArrayLike,
 
     With ``u`` the horizontal unit vector from anchor to fairlead, ``X`` the horizontal
     span and ``k`` the in-plane stiffness of :func:`solve`, the force on the fairlead is
-    ``f = -(H u, V)`` and the stiffness ``K = -df/dx_fairlead`` is [MP]::
-
-        K = [[k_hh u u^T + (H/X)(I - u u^T),  k_hz u],
-             [k_vx u^T,                       k_vz ]]
-
-    (``H/X`` is the exact out-of-plane term). At ``X = 0`` the line is vertical,
-    ``H = 0``, the cross terms vanish and ``H/X`` is replaced by its limit ``k_hh``
-    (the lateral stiffness ``1/k_lat = ln(V/V_A)/w + L/EA``), so ``K`` is continuous.
+    ``f = -(H u, V)`` and the stiffness ``K = -df/dx_fairlead`` is that of
+    :func:`.catenary_kernel.fairlead_stiffness` [MP] (``H/X`` the exact out-of-plane term).
+    At ``X = 0`` the line is vertical, ``H = 0``, the cross terms vanish and ``H/X`` is
+    replaced by its limit ``k_hh`` (the lateral stiffness ``1/k_lat = ln(V/V_A)/w + L/EA``),
+    so ``K`` is continuous.
 
     Parameters
     ----------

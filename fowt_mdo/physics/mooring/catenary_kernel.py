@@ -1,46 +1,30 @@
-"""Compiled (numba) kernel of :mod:`fowt_mdo.physics.mooring.catenary`: the whole solve, one line at a time.
+"""Compiled (numba) kernel of :mod:`fowt_mdo.physics.mooring.catenary`: the whole solve, one
+line at a time, and the 3x3 fairlead stiffness.
 
-The numpy formulation (``tests/oracles/catenary_numpy.py``) costs ~50 numpy calls per solve whatever the
-number of lines (~1 ms for the 3-4 lines of one design), while the mooring statics call it
-at every Newton iterate. :func:`solve_lines` does, per line in one compiled loop, what the
-numpy code does over arrays: the classification (:func:`.catenary._feasible`,
-:func:`.catenary._fully_slack`), the start (:func:`.catenary._chord_tension`,
-:func:`.catenary._touchdown_guess`), the Newton iteration (:func:`.catenary._newton`,
-:func:`.catenary._step_limit`, :func:`.catenary.profile`) and the outputs
-(:func:`.catenary._outputs`). :func:`fairlead_lines` adds the 3-D force and stiffness of
-:func:`.catenary.fairlead_force_and_stiffness`.
+:func:`solve_lines` does, per line in one compiled loop, the classification (infeasible,
+fully slack), the start (sagging string, else touchdown), the Newton iteration on
+``(H, V)`` with the step limit and the outputs of :func:`.catenary.solve`;
+:func:`fairlead_lines` adds the 3-D force and stiffness of
+:func:`.catenary.fairlead_force_and_stiffness` (:func:`fairlead_stiffness`, also the
+stiffness of MoorPy's lines in :mod:`.lines`). The equations are those of the
+:mod:`.catenary` module docstring; this module defines the iteration's constants.
 
-Decisions
----------
-* The same formulas in the same operation order, no fast-math (no FMA contraction, no
-  reassociation); ``np.maximum``/``np.minimum``/``np.clip`` by :func:`_max`, :func:`_min`
-  with numpy's NaN propagation; ``t**3`` as ``t ** 3.0`` (``pow``, as numpy's ``power``),
-  ``t**2`` as ``t * t`` (numpy's ``square``). numba calls the C library's ``log``, ``exp``,
-  ``log1p``, ``pow``; numpy calls the same functions on CPUs without AVX-512, where the
-  two paths give the same bits, but its own SIMD versions on AVX-512 CPUs, which differ
-  in the last bit. ``tests/test_catenary.py`` therefore compares them to stated bounds in
-  ulp of each output's scale (forces: of ``T + EA``), and checks that the bounds hold
-  against a numpy formulation whose transcendentals are one ulp off.
+* No fast-math (no FMA contraction, no reassociation); ``max``/``min`` by :func:`_max`,
+  :func:`_min` with numpy's NaN propagation; ``t**3`` as ``t ** 3.0`` (``pow``), ``t**2`` as
+  ``t * t``. The C library's ``log``, ``exp``, ``log1p``, ``pow``. The numpy formulation of
+  the same operations is the tests' oracle (``tests/oracles/catenary_numpy.py``):
+  ``tests/test_catenary.py`` compares them to stated bounds in ulp of each output's scale
+  (forces: of ``T + EA``), also against a numpy formulation whose transcendentals are one
+  ulp off (numpy's SIMD transcendentals on AVX-512 CPUs differ from the C library's in the
+  last bit).
 * Each line is iterated alone, so a line's result does not depend on the others.
-* The outputs are allocated in the kernel and returned as a tuple; the regime is an int8
-  code, turned into strings by the caller.
-
 * Inputs packed into one (7, n) array and outputs grouped into five arrays (the rows of
-  ``real`` and ``flags`` are the dict's arrays): numba's dispatch costs ~1 us per argument
-  and per returned array, ``np.broadcast_to``/``np.broadcast_shapes`` ~5 us each; the first
-  version (7 input and 11 output arrays, ``np.broadcast_to``) took 100 us for 4 lines.
+  ``real`` and ``flags`` are the dict's arrays; the regime an int8 code): numba's dispatch
+  costs ~1 us per argument and per returned array.
 * ``error_model="numpy"``: a division by zero gives inf/NaN as in numpy (the Newton step
-  falls back as there) instead of raising ``ZeroDivisionError``.
-
-Measured (2-core AMD EPYC, znver1, numba 0.68; medians, numpy path -> kernel):
-``catenary.solve`` 4 lines 1.03 ms -> 31 us, 1024 lines 2.63 -> 1.03 ms;
-``fairlead_force_and_stiffness`` 4 lines 1.16 ms -> 42 us, 1024 lines 2.95 -> 1.06 ms;
-``mooring.at_offset`` one design 2.70 -> 0.61 ms ('tlp'), 1.88 -> 0.61 ms ('slack'),
-256 designs 6.5 -> 3.7 ms ('tlp'), 5.2 -> 3.3 ms ('slack'). Over 100 000 random lines of
-all regimes (cold, warm-started, ``maxiter = 3``) every output was identical to the
-numpy path on that CPU (AVX2). ``cache=True`` stores the compiled code in
-``__pycache__``: the first call in a new environment compiles it (6.4 s, ``solve`` and
-``fairlead_force_and_stiffness``), later processes load it (0.46 s at the first call).
+  falls back) instead of raising ``ZeroDivisionError``.
+* ``cache=True`` stores the compiled code in ``__pycache__``: the first call in a new
+  environment compiles it, later processes load it (``benchmarks/history_physics.md``).
 """
 
 from __future__ import annotations
@@ -50,13 +34,16 @@ import math
 import numpy as np
 from numba import njit
 
-# the constants of fowt_mdo.physics.mooring.catenary (imported from there would be circular; the tests
-# check that they agree)
+#: a Newton step is shortened so that H and V keep at least this fraction of their value
 STEP_SHRINK = 0.1
+#: floor of H / V where the anchor end carries no vertical load (touchdown)
 H_FLOOR = 1.0e-15
+#: below this argument log1p(x)/x is replaced by its series 1 - x/2 + x^2/3
 SERIES_X = 1.0e-6
+#: Newton steps of each of the two initial guesses (sagging string, touchdown)
 GUESS_ITER = 3
-#: regime codes (indices into fowt_mdo.physics.mooring.catenary.REGIMES)
+#: names of the line states, indexed by the regime codes below
+REGIMES = ("suspended", "touchdown", "slack", "infeasible")
 SUSPENDED, TOUCHDOWN, SLACK, INFEASIBLE = 0, 1, 2, 3
 
 
@@ -86,7 +73,8 @@ def _log1p_over_x(x):
 
 @njit(cache=True, error_model="numpy")
 def profile(h, v, length, ea, w):
-    """:func:`.catenary.profile` of one line: ``x, z, dX/dH, dX/dV, dZ/dV``."""
+    """Fairlead offsets of one line at tensions ``(h, v)`` and their Jacobian (the
+    :mod:`.catenary` module docstring): ``x, z, dX/dH, dX/dV = dZ/dH, dZ/dV``."""
     w_safe = w if w > 0.0 else 1.0
     laid = _max(w * length - v, 0.0) / w_safe
     ls = length - laid
@@ -116,7 +104,8 @@ def _hanging_length(height, ea, w):
 
 @njit(cache=True, error_model="numpy")
 def _initial_guess(span, height, length, ea, w):
-    """:func:`.catenary._initial_guess` of one line (sagging string, else touchdown)."""
+    """Start of the iteration (the :mod:`.catenary` module docstring): a taut string along
+    the chord with a parabolic sag, else the inelastic catenary touching down."""
     chord = math.hypot(span, height)
     ws = w * span
     c = ws * ws * chord / 24.0
@@ -151,7 +140,8 @@ def _step_limit(value, step):
 
 @njit(cache=True, error_model="numpy")
 def _newton(span, height, length, ea, w, h, v, tol, maxiter):
-    """:func:`.catenary._newton` of one line: ``h, v, converged, iterations``."""
+    """Newton's method on ``(H, V)`` of one line with the step limit: ``h, v, converged,
+    iterations``."""
     sc = tol * _max(length, math.hypot(span, height))
     if not (_finite(h) and _finite(v)):
         return h, v, False, 0
@@ -241,10 +231,32 @@ def solve_lines(inp, tol, maxiter):
 
 
 @njit(cache=True, error_model="numpy")
+def fairlead_stiffness(u0, u1, h_over_x, k, out):
+    """The 3x3 stiffness ``K = -df/dx_fairlead`` of a line into ``out`` [N/m]::
+
+        K = [[k_hh u u^T + (H/X)(I - u u^T),  k_hz u],
+             [k_vx u^T,                       k_vz ]]
+
+    ``u = (u0, u1)`` the horizontal unit vector from anchor to fairlead, ``h_over_x`` the
+    out-of-plane term ``H/X`` (exact; its limit ``k_hh`` for a vertical line, ``u = (1, 0)``),
+    ``k`` (2, 2) the in-plane stiffness ``[[dH/dX, dH/dZ], [dV/dX, dV/dZ]]`` (MoorPy 1.3,
+    ``moorpy/Catenary.py``).
+    """
+    u = (u0, u1)
+    for a in range(2):
+        for b in range(2):
+            uu = u[a] * u[b]
+            out[a, b] = k[0, 0] * uu + h_over_x * ((1.0 if a == b else 0.0) - uu)
+        out[a, 2] = k[0, 1] * u[a]
+        out[2, a] = k[1, 0] * u[a]
+    out[2, 2] = k[1, 1]
+
+
+@njit(cache=True, error_model="numpy")
 def fairlead_lines(rel, inp, tol, maxiter):
     """:func:`solve_lines` from fairlead-minus-anchor vectors ``rel`` (n, 3) and ``inp``
     (5, n): length, EA, w, h0, v0. ``real`` gets a 7th row ``taut_excess``; also returns
-    the 3-D ``force`` (n, 3) and ``stiffness`` (n, 3, 3) of
+    the 3-D ``force`` (n, 3) and ``stiffness`` (n, 3, 3) (:func:`fairlead_stiffness`) of
     :func:`.catenary.fairlead_force_and_stiffness` (zero where not ok)."""
     n = rel.shape[0]
     out = _allocate(n, 7)
@@ -263,14 +275,7 @@ def fairlead_lines(rel, inp, tol, maxiter):
             u0, u1, hox = 1.0, 0.0, k[i, 0, 0]
         else:
             u0, u1, hox = rel[i, 0] / x, rel[i, 1] / x, h / x
-        u = (u0, u1)
-        for a in range(2):
-            for b in range(2):
-                uu = u[a] * u[b]
-                stiff[i, a, b] = k[i, 0, 0] * uu + hox * ((1.0 if a == b else 0.0) - uu)
-            stiff[i, a, 2] = k[i, 0, 1] * u[a]
-            stiff[i, 2, a] = k[i, 1, 0] * u[a]
-        stiff[i, 2, 2] = k[i, 1, 1]
+        fairlead_stiffness(u0, u1, hox, k[i], stiff[i])
         force[i, 0], force[i, 1], force[i, 2] = -h * u0, -h * u1, -v
         real[6, i] = v - inp[2, i] * inp[0, i]
     return out, failed, force, stiff

@@ -1,10 +1,10 @@
-"""Single mooring lines over MoorPy: line properties and the quasi-static catenary.
+"""Single mooring lines over MoorPy: line properties and MoorPy's catenary per line.
 
-This module is the line-level half of the MoorPy adapter (``fowt_mdo.physics.mooring.system`` assembles
-the eight-line system on the rigid hull; ``fowt_mdo.physics.mooring.batch`` runs the line solves
-of many designs at once, with these functions on its ``"moorpy"`` path and the vectorised
-``fowt_mdo.physics.mooring.catenary`` on its ``"numpy"`` path). Everything that touches ``moorpy`` lives
-in this module and ``fowt_mdo.physics.mooring.system``.
+The line-level half of the MoorPy adapter (:mod:`.system` assembles the eight-line system on
+the rigid hull; :mod:`.batch` runs the line solves of many designs at once, with MoorPy's
+catenary from here on its ``"moorpy"`` engine and the compiled :mod:`.catenary` on its
+``"numpy"`` engine). Everything that touches ``moorpy`` lives in this module and
+:mod:`.system`.
 
 Line properties
 ---------------
@@ -38,15 +38,9 @@ Catenary
 ``solve_line`` calls ``moorpy.Catenary.catenary`` (Jonkman's elastic catenary with seabed
 contact, frictionless seabed ``SEABED_FRICTION``) for one line from its anchor on the
 seabed (end A) to its fairlead (end B) and returns the force of the line on the fairlead
-and the analytic 3x3 stiffness ``K = -df/dx_fairlead``::
-
-    K = [[k_hh u u^T + (H/X)(I - u u^T),  k_hz u],
-         [k_vx u^T,                       k_vz ]]
-
-with ``u`` the horizontal unit vector from anchor to fairlead, ``X`` the horizontal span,
-``H`` the horizontal tension and ``[[k_hh, k_hz], [k_vx, k_vz]]`` MoorPy's in-plane
-fairlead stiffness (the inverse of the catenary Jacobian; ``H/X`` is the exact
-out-of-plane term).
+and the 3x3 stiffness ``K = -df/dx_fairlead`` of
+:func:`.catenary_kernel.fairlead_stiffness` from MoorPy's in-plane fairlead stiffness
+``[[k_hh, k_hz], [k_vx, k_vz]]`` (the inverse of the catenary Jacobian).
 
 Nearly vertical lines (``X < VERTICAL_RATIO Z``, the TLP at zero offset) are special in
 MoorPy 1.3: its vertical branch returns zero horizontal force for any span below the
@@ -81,7 +75,7 @@ from typing import NamedTuple
 import numpy as np
 from moorpy.Catenary import catenary
 from moorpy.helpers import CatenaryError, getLineProps, loadLineProps
-from scipy.optimize import brentq, root
+from scipy.optimize import brentq
 
 from fowt_mdo.constants import (
     LINE_BREAKING_LOAD,
@@ -92,20 +86,17 @@ from fowt_mdo.constants import (
     TONNE,
     G,
 )
+from fowt_mdo.physics.mooring.catenary_kernel import fairlead_stiffness
 
 logger = logging.getLogger(__name__)
 
-#: catenary convergence tolerance [m] (absolute error of the end-point distances)
+#: catenary convergence tolerance [m] (absolute error of the end-point distances), and the
+#: tighter one of the length iteration: a closure error of 1e-8 m moves the tension of a
+#: stiff wire by ~1e-9 of itself, the iteration's own tolerance on ln T
 CATENARY_TOL = 1.0e-8
+LENGTH_CATENARY_TOL = 1.0e-11
 #: horizontal/vertical span ratio below which a line is treated as vertical (MoorPy's value)
 VERTICAL_RATIO = 1.0e-4
-#: tolerance on ln(T_F/T_0) of the unstretched length that gives the pretension
-LENGTH_RTOL = 1.0e-9
-#: relative length step of the finite-difference slope dT/dL, and iteration limit
-NEWTON_DL = 1.0e-7
-MAX_LENGTH_ITER = 60
-#: relative margin of the pretension above the hanging weight for a catenary to exist
-HANGING_MARGIN = 1.0e-9
 
 
 class LineSolution(NamedTuple):
@@ -250,8 +241,7 @@ def solve_line(fairlead, anchor, length, lt) -> LineSolution:
         return straight_spring(rel, length, lt, error)
     u = np.array([rel[0] / xf, rel[1] / xf])
     k = np.zeros((3, 3))
-    k[:2, :2] = k2[0, 0] * np.outer(u, u) + h / xf * (np.eye(2) - np.outer(u, u))
-    k[:2, 2], k[2, :2], k[2, 2] = k2[0, 1] * u, k2[1, 0] * u, k2[1, 1]
+    fairlead_stiffness(u[0], u[1], h / xf, k2, k)
     force = np.array([-h * u[0], -h * u[1], -v])
     return LineSolution(force, k, float(np.hypot(h, v)), v - lt["w"] * length, "")
 
@@ -262,43 +252,9 @@ def _vertical_line(rel, xf, zf, length, lt) -> LineSolution:
     excess = v - lt["w"] * length
     k_lat = vertical_lateral_stiffness(v, length, lt) if excess > 0.0 else k2[0, 0]
     force = np.array([-k_lat * rel[0], -k_lat * rel[1], -v])
-    k = np.diag([k_lat, k_lat, k2[1, 1]])
+    k = np.zeros((3, 3))
+    fairlead_stiffness(1.0, 0.0, k_lat, np.array([[k_lat, 0.0], [0.0, k2[1, 1]]]), k)
     return LineSolution(force, k, float(np.hypot(k_lat * xf, v)), excess, "")
-
-
-def length_for_pretension(xf, zf, pretension, lt):
-    """Unstretched length whose fairlead tension is ``pretension`` for spans (xf, zf).
-
-    Vertical lines use MoorPy's closed-form vertical elastic line,
-    ``V_F = EA (Z - L - w L^2/(2 EA))/L + w L``, solved for ``L``. Other lines need
-    ``T_0`` above the fully slack minimum ``w L_hang`` (line hanging vertically to the
-    seabed); their length starts from the inverse elastic catenary
-    (:func:`inverse_catenary_length`) and is then made exact for MoorPy's catenary by a
-    safeguarded Newton iteration on ``ln T_F(L) = ln T_0``.
-
-    Returns
-    -------
-    length : float
-        [m] (finite fallback ``chord/(1 + T_0/EA)`` when impossible)
-    v_fair : float
-        Vertical fairlead tension at that length [N] (``T_0`` on fallback).
-    reason : str
-        '' when a solution exists, else why not (in tonnes).
-    """
-    ea, w = lt["EA"], lt["w"]
-    chord = float(np.hypot(xf, zf))
-    fallback = chord / (1.0 + pretension / ea)
-    if xf < VERTICAL_RATIO * zf:
-        length = tendon_length(zf, pretension, lt)
-        if pretension <= w * length:
-            return fallback, pretension, slack_tendon_reason(pretension, w * length)
-        return length, pretension, ""
-    hang = hanging_length(zf, lt)
-    t_min = w * hang
-    if pretension <= t_min * (1.0 + HANGING_MARGIN):
-        return fallback, pretension * zf / chord, hanging_weight_reason(pretension, t_min, lt)
-    guess = inverse_catenary_length(xf, zf, pretension, lt)
-    return _length_by_root(xf, zf, pretension, lt, chord, xf + hang, fallback, guess)
 
 
 def tendon_length(zf, pretension, lt):
@@ -315,11 +271,13 @@ def tendon_length(zf, pretension, lt):
 def hanging_length(zf, lt):
     """Unstretched length hanging vertically from a fairlead ``Z`` above the seabed [m].
 
-    Root of ``Z = L + w L^2/(2 EA)``; ``w L_hang`` is the least fairlead tension of a
-    line whose anchor lies on the seabed. Broadcasts.
+    Root of ``Z = L + w L^2/(2 EA)`` in the cancellation-free form
+    ``L = 2 Z/(1 + sqrt(1 + 2 w Z/EA))`` (as the catenary kernel's fully slack limit);
+    ``w L_hang`` is the least fairlead tension of a line whose anchor lies on the seabed.
+    Broadcasts.
     """
     ea, w = lt["EA"], lt["w"]
-    return np.sqrt(2.0 * zf * ea / w + (ea / w) ** 2) - ea / w
+    return 2.0 * zf / (1.0 + np.sqrt(1.0 + 2.0 * w * zf / ea))
 
 
 def slack_tendon_reason(pretension, weight) -> str:
@@ -334,68 +292,26 @@ def hanging_weight_reason(pretension, t_min, lt) -> str:
             f" ({lt['material']}) {t_min / G / TONNE:.1f} t")
 
 
-def inverse_catenary_length(xf, zf, pretension, lt) -> float:
-    """Unstretched length of an elastic catenary with fairlead tension ``T_0`` [J, 2-38].
+def moorpy_catenaries(span, height, length, lt, h0, v0) -> dict:
+    """MoorPy's catenary for ``m`` lines (``"moorpy"`` engine of the length iteration).
 
-    The unknowns are the fairlead angle ``phi`` (``H = T_0 cos phi``, ``V = T_0 sin phi``)
-    and ``L``. With seabed contact (no friction) the height equation
-    ``Z = (T_0/w)(1 - cos phi) + V^2/(2 EA w)`` is a quadratic in ``cos phi`` and then
-    ``L = (X + V/w - (H/w) asinh(V/H))/(1 + H/EA)``; the contact holds if ``V <= w L``.
-    Otherwise the fully suspended equations
-    ``X = (H/w)[asinh(V/H) - asinh(V_A/H)] + H L/EA`` and
-    ``Z = (H/w)[sqrt(1 + (V/H)^2) - sqrt(1 + (V_A/H)^2)] + (V L - w L^2/2)/EA``,
-    ``V_A = V - w L``, are solved for (phi, L) by MINPACK's hybrid method. Used as the
-    starting point of the length iteration; NaN if no solution was found.
+    ``span, height, length, h0, v0`` (m,): spans, heights and unstretched lengths [m] and a
+    warm start ``(H, V)`` [N] where finite. Returns the fields of
+    :func:`.catenary.solve` that :func:`.batch.lengths_for_pretension` reads: ``h``, ``v``,
+    ``tension``, ``k`` (m, 2, 2) MoorPy's in-plane stiffness, ``ok`` (converged, finite, not
+    one of MoorPy's last-resort approximations) and ``slack`` (no positive ``H`` and ``V`` to
+    start the next solve from).
     """
-    ea, w, t0 = lt["EA"], lt["w"], pretension
-    alpha, beta = t0 * t0 / (2.0 * ea * w), t0 / w
-    gamma = beta + alpha - zf
-    cos_phi = 2.0 * gamma / (beta + np.sqrt(beta * beta + 4.0 * alpha * gamma))
-    h, v = t0 * cos_phi, t0 * np.sqrt(max(1.0 - cos_phi**2, 0.0))
-    length = (xf + v / w - h / w * np.arcsinh(v / h)) / (1.0 + h / ea)
-    if v <= w * length:
-        return float(length)
-
-    def residual(x):
-        phi, ell = x
-        h, v = t0 * np.cos(phi), t0 * np.sin(phi)
-        va = v - w * ell
-        ex = h / w * (np.arcsinh(v / h) - np.arcsinh(va / h)) + h * ell / ea - xf
-        ez = (h / w * (np.hypot(1.0, v / h) - np.hypot(1.0, va / h))
-              + (v * ell - 0.5 * w * ell**2) / ea - zf)
-        return [ex, ez]
-
-    sol = root(residual, [np.arcsin(min(v / t0, 1.0)), length], method="hybr")
-    return float(sol.x[1]) if sol.success else np.nan
-
-
-def _length_by_root(xf, zf, pretension, lt, chord, l_slack, fallback, guess):
-    """Safeguarded Newton on ``ln T_F(L) = ln T_0`` with MoorPy's catenary, bracket kept.
-
-    Starts at ``guess`` (else the straight elastic length ``chord/(1 + T_0/EA)``); the slope
-    comes from a warm-started catenary at ``L (1 + 1e-7)``; steps leaving the bracket
-    ``[0, L_slack]`` narrowed by the signs seen so far are replaced by bisection.
-    """
-    state = {"hv": None}  # warm start of each catenary from the previous solution
-
-    def log_gap(length):
-        h, v, _, _ = _catenary(xf, zf, length, lt, guess=state["hv"])
-        state["hv"] = (h, v) if h > 0.0 and v > 0.0 else None
-        return np.log(np.hypot(h, v) / pretension), v
-
-    lo, hi = 0.0, l_slack
-    length = guess if 0.0 < guess < l_slack else min(chord / (1.0 + pretension / lt["EA"]),
-                                                      0.5 * (chord + l_slack))
-    try:
-        for _ in range(MAX_LENGTH_ITER):
-            gap, v = log_gap(length)
-            if abs(gap) < LENGTH_RTOL:
-                return length, v, ""
-            lo, hi = (length, hi) if gap > 0.0 else (lo, length)
-            dl = NEWTON_DL * length
-            slope = (log_gap(length + dl)[0] - gap) / dl
-            step = length - gap / slope if slope < 0.0 else np.nan
-            length = step if lo < step < hi else 0.5 * (max(lo, 0.5 * chord) + hi)
-    except (CatenaryError, ValueError, ZeroDivisionError, FloatingPointError) as err:
-        return fallback, pretension * zf / chord, f"no catenary solution ({err})"
-    return fallback, pretension * zf / chord, "no catenary solution (length iteration)"
+    m = np.size(span)
+    h, v, k, ok = np.zeros(m), np.zeros(m), np.zeros((m, 2, 2)), np.zeros(m, bool)
+    for i in range(m):
+        guess = (h0[i], v0[i]) if np.isfinite(h0[i]) and np.isfinite(v0[i]) else None
+        try:
+            h[i], v[i], k[i], info = _catenary(span[i], height[i], length[i], lt, guess=guess,
+                                               tol=LENGTH_CATENARY_TOL)
+        except (CatenaryError, ValueError, ZeroDivisionError, FloatingPointError):
+            continue
+        ok[i] = (np.isfinite(h[i] + v[i]) and np.all(np.isfinite(k[i]))
+                 and info.get("ProfileType") not in (-1, -2))
+    return {"h": h, "v": v, "tension": np.hypot(h, v), "k": k, "ok": ok,
+            "slack": ~((h > 0.0) & (v > 0.0))}

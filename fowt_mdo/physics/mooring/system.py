@@ -6,11 +6,12 @@ along +x). Body frame: origin at the centre of the waterplane, z up. Fairlead of
 azimuth ``a`` on the keel rim, ``(r cos a, r sin a, -d)``; anchor on the seabed ``z = -h`` on
 the same azimuth at horizontal radius ``r + (h - d)/tan(theta)``, with ``theta`` the angle
 between the free surface and the straight chord fairlead-anchor (the TLP's anchor is
-exactly below its fairlead). Line properties per kind: ``fowt_mdo.physics.mooring.lines``.
+exactly below its fairlead). Line properties per kind: :mod:`.lines`.
 
 Offsets ``xi = (x, y, z, roll, pitch, yaw)`` are those of the body reference point [m, rad];
-the rotation is MoorPy's ``R = Rz(yaw) Ry(pitch) Rx(roll)`` (``moorpy.helpers.
-rotationMatrix``), so that a positive pitch moves the tower top toward +x. A fairlead at
+the rotation is MoorPy's ``R = Rz(yaw) Ry(pitch) Rx(roll)``
+(:func:`fowt_mdo.physics.rigid_body.rotation_matrix`), so that a positive pitch moves the
+tower top toward +x. A fairlead at
 body position ``p`` sits at ``x_i = xi_t + R p`` and, with ``s_i = R p``, the mooring force
 and moment about the displaced reference point (global axes) are::
 
@@ -32,39 +33,20 @@ Only four distinct lines exist, so each group's catenary is solved once and coun
 ``LINES_PER_GROUP`` times; ``zero_offset`` solves a single line (the four groups are
 identical there by symmetry). Both functions work on the whole batch of designs at once:
 the lines of all designs (``4 n`` in ``at_offset``, ``n`` in ``zero_offset``) go to
-``fowt_mdo.physics.mooring.batch`` in one call and the sums above are einsums over the design
-axis. Invalid designs are left out of the line solve and get the finite fallbacks.
+:mod:`.batch` in one call and the sums above are einsums over the design axis. Invalid
+designs are left out of the line solve and get the finite fallbacks.
 
 Line solvers
 ------------
-``line_solver="numpy"`` (``DEFAULT_LINE_SOLVER``) solves the lines with the vectorised
-catenary ``fowt_mdo.physics.mooring.catenary`` (one call for all lines; the length for the pretension by
-a vectorised Newton iteration, ``fowt_mdo.physics.mooring.batch``); ``"moorpy"`` with MoorPy's
-``Catenary.catenary`` line by line (``fowt_mdo.physics.mooring.lines``). Same assembly, same
-reasons; on 200 random designs per kind at zero and random offsets (up to 10 m, 0.02 rad)
-they agree to 1.4e-8 of the largest entry of force, stiffness, tensions and dT/dxi
-(moments divided by the hull radius), lengths to 7e-11 and ``f3`` to 1.2e-9, MoorPy's
-own tolerance (1e-8 m on the catenary, 1e-9 on ``ln T`` of the length iteration).
-
-Time per design [ms], median of 31 calls (n = 1) or of 5 (numpy) / 1 (MoorPy) (n = 1000),
-random designs of ``tests/test_mooring.py`` at offsets up to 3 m / 0.006 rad, on a 2-core
-machine shared with other jobs (n = 1 figures vary by up to 2-3x between runs). "loop":
-the previous code, a Python loop over designs calling MoorPy per line::
-
-                   zero_offset                   at_offset
-    kind   n      loop   moorpy   numpy       loop   moorpy   numpy
-    tlp    1      0.12   0.24     0.29        6.3    6.3      1.5
-    tlp    1000   0.063  0.014    0.0010      4.8    3.9      0.032
-    slack  1      0.86   1.0      1.6         7.5    7.6      1.8
-    slack  1000   1.7    1.6      0.024       5.6    4.0      0.024
-    taut   1      0.75   0.88     2.1         2.3    2.3      1.4
-    taut   1000   1.1    1.0      0.0092      3.5    2.9      0.022
-
-Hence the numpy default: in batches (the model's case) ``at_offset`` is 150-230 and
-``zero_offset`` 60-120 times faster per design, and a single ``at_offset`` 1.5-4 times.
-Only a single-design ``zero_offset`` is slower (by about 1 ms, the fixed cost of 2-4
-numpy catenary calls; once per batch). In ``evaluate_designs`` (200 random designs per
-kind, 80 frequencies, profiled) the mooring went from 57-77 % of the run time to 2.5-4 %.
+``line_solver="numpy"`` (``DEFAULT_LINE_SOLVER``) solves the lines with the compiled
+catenary :mod:`.catenary` (one call for all lines); ``"moorpy"`` with MoorPy's
+``Catenary.catenary`` line by line (:mod:`.lines`), the reference the tests compare with.
+Both run the same length iteration for the pretension (:mod:`.batch`), the same assembly,
+the same reasons; on 200 random designs per kind at zero and random offsets (up to 10 m,
+0.02 rad) they agree to 1.4e-8 of the largest entry of force, stiffness, tensions and
+dT/dxi (moments divided by the hull radius), MoorPy's own tolerance (1e-8 m on the
+catenary); lengths and ``f3`` to ~2e-11. The numpy engine is the default because it is
+60-230 times faster per design in batches (``benchmarks/history_physics.md``).
 
 References
 ----------
@@ -97,6 +79,7 @@ from fowt_mdo.physics.mooring.batch import (
     solve_lines,
 )
 from fowt_mdo.physics.mooring.lines import line_type, quiet_moorpy
+from fowt_mdo.physics.rigid_body import euler_rate_matrix, rotation_matrix, skew
 
 __all__ = ["LINE_SOLVERS", "DEFAULT_LINE_SOLVER", "line_type", "zero_offset", "at_offset",
            "build_system", "static_equilibrium_reference"]
@@ -110,9 +93,8 @@ TLP_ANGLE_DEG = 90.0
 FALLBACK_STIFFNESS = np.array([1.0e4, 1.0e4, 1.0e6, 1.0e8, 1.0e8, 1.0e8])
 #: position tolerance of MoorPy's equilibrium solver in the reference solution [m]
 REFERENCE_TOL = 1.0e-7
-#: engine of the line solves of zero_offset and at_offset (one of LINE_SOLVERS): the
-#: vectorised catenary, 60-230x faster than MoorPy per design in batches of 1000 and
-#: 1.5-4x for one at_offset (module docstring, "Line solvers")
+#: engine of the line solves of zero_offset and at_offset (one of LINE_SOLVERS; module
+#: docstring, "Line solvers")
 DEFAULT_LINE_SOLVER = "numpy"
 
 _AZ = np.radians(np.asarray(GROUP_AZIMUTHS_DEG))
@@ -219,39 +201,6 @@ def zero_offset(kind: str, *, radius, draft, depth, pretension, angle_deg,
     return {**out, "ok": np.array([not s for s in reason], bool), "reason": reason}
 
 
-def _skew(v):
-    """Cross-product matrices ``[v x]``, (..., 3) -> (..., 3, 3)."""
-    v = np.asarray(v, float)
-    out = np.zeros(v.shape + (3,))
-    out[..., 0, 1], out[..., 0, 2], out[..., 1, 2] = -v[..., 2], v[..., 1], -v[..., 0]
-    out[..., 1, 0], out[..., 2, 0], out[..., 2, 1] = v[..., 2], -v[..., 1], v[..., 0]
-    return out
-
-
-def _rotation_matrix(roll, pitch, yaw):
-    """``R = Rz(yaw) Ry(pitch) Rx(roll)`` (``moorpy.helpers.rotationMatrix``), (..., 3, 3)."""
-    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
-    cy, sy = np.cos(yaw), np.sin(yaw)
-    out = np.empty(np.shape(cr * cp * cy) + (3, 3))
-    out[..., 0, 0], out[..., 0, 1], out[..., 0, 2] = cy * cp, cy * sp * sr - cr * sy, sy * sr + cy * cr * sp
-    out[..., 1, 0], out[..., 1, 1], out[..., 1, 2] = cp * sy, cy * cr + sy * sp * sr, cr * sy * sp - cy * sr
-    out[..., 2, 0], out[..., 2, 1], out[..., 2, 2] = -sp, cp * sr, cp * cr
-    return out
-
-
-def _euler_rate_matrix(roll, pitch, yaw):
-    """``E``: angular velocity (global) = E @ d(roll, pitch, yaw)/dt for Rz(yaw)Ry(pitch)Rx(roll).
-
-    Broadcasts: scalars give (3, 3), (n,) angles (n, 3, 3); ``roll`` does not enter.
-    """
-    cy, sy, cp, sp = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
-    out = np.zeros(np.shape(cy * cp * np.asarray(roll, float)) + (3, 3))
-    out[..., 0, 0], out[..., 0, 1] = cy * cp, -sy
-    out[..., 1, 0], out[..., 1, 1] = sy * cp, cy
-    out[..., 2, 0], out[..., 2, 2] = -sp, 1.0
-    return out
-
-
 def at_offset(kind: str, *, radius, draft, depth, angle_deg, line_length, offset,
               line_solver: str = DEFAULT_LINE_SOLVER) -> dict:
     """Mooring force, stiffness and line tensions at a body offset ([T] 2.3.6-2.3.7).
@@ -318,7 +267,7 @@ def _offset_lines(kind, lt, xi, geo, line_solver):
     fair, anchor = _layout(geo["radius"], geo["draft"], geo["depth"],
                            _anchor_radius(kind, geo["radius"], geo["draft"], geo["depth"],
                                           geo["angle_deg"]))
-    rot = _rotation_matrix(xi[:, 3], xi[:, 4], xi[:, 5])
+    rot = rotation_matrix(xi[:, 3], xi[:, 4], xi[:, 5])
     arm = np.einsum("nij,ngj->ngi", rot, fair)
     fairlead = xi[:, None, :3] + arm
     m, n_groups = arm.shape[:2]
@@ -327,7 +276,7 @@ def _offset_lines(kind, lt, xi, geo, line_solver):
     force, stiff, sens = _assemble(arm, lines.force.reshape(m, n_groups, 3),
                                    lines.stiffness.reshape(m, n_groups, 3, 3),
                                    lines.tension.reshape(m, n_groups),
-                                   _euler_rate_matrix(xi[:, 3], xi[:, 4], xi[:, 5]))
+                                   euler_rate_matrix(xi[:, 3], xi[:, 4], xi[:, 5]))
     below = fairlead[..., 2] <= -geo["depth"][:, None]
     error = lines.error.reshape(m, n_groups)
     failed = error != ""
@@ -354,14 +303,14 @@ def _assemble(arm, force, stiffness, tension, e_rate):
     ``tension`` those of one line per group, ``e_rate`` (m, 3, 3) the Euler-rate maps.
     """
     n_l = LINES_PER_GROUP
-    s_arm = _skew(arm)
+    s_arm = skew(arm)
     jac = np.zeros(arm.shape[:2] + (3, 6))
     jac[..., :3] = np.eye(3)
     jac[..., 3:] = -np.einsum("ngij,njk->ngik", s_arm, e_rate)
     k_j = np.einsum("ngij,ngjk->ngik", stiffness, jac)
     f6 = np.concatenate([force.sum(axis=1), np.einsum("ngij,ngj->ni", s_arm, force)], axis=-1)
     k6 = np.concatenate([k_j.sum(axis=1), np.einsum("ngij,ngjk->nik", s_arm, k_j)], axis=1)
-    fs = np.einsum("ngij,ngjk->nik", _skew(force), s_arm)
+    fs = np.einsum("ngij,ngjk->nik", skew(force), s_arm)
     k6[:, 3:, 3:] -= np.einsum("nij,njk->nik", fs, e_rate)
     sens = -np.einsum("ngi,ngik->ngk", force, k_j) / np.maximum(tension, 1e-9)[..., None]
     return n_l * f6, n_l * k6, sens

@@ -1,6 +1,6 @@
-"""Validation of problem specifications: every bad Study field is refused before anything
-runs, in one line that starts with the field's name (``field: what is wrong``), both from
-``Study(...)`` and from ``run_problem`` on a problem script (exit 2, nothing written)."""
+"""The input checks of problem specifications: every bad Study field is refused before
+anything runs, in one line that starts with the field's name (``field: what is wrong``), both
+from ``Study(...)`` and from ``run_problem`` on a problem script (exit 2, nothing written)."""
 
 import pytest
 
@@ -73,13 +73,19 @@ def test_run_problem_refuses_each_bad_field_before_running(tmp_path, capsys, mon
 @pytest.mark.parametrize(("option", "field"), [("--pop-size", "pop_size"),
                                                 ("--generations", "generations"),
                                                 ("--seed", "seed")])
-def test_command_line_overrides_are_validated_too(tmp_path, capsys, monkeypatch, option, field):
+def test_command_line_overrides_are_checked_too(tmp_path, capsys, monkeypatch, option, field):
     monkeypatch.chdir(tmp_path)
     script = _script(tmp_path, {})
     assert cli.main([str(script), option, "-1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"run_problem: error: {field}: "), err
     assert not (tmp_path / "runs").exists()
+
+
+def test_a_study_round_trips_through_its_specification():
+    study = Study(**BASE)
+    assert Study.from_dict(study.to_dict()) == study
+    assert study.replace(pop_size=8).pop_size == 8
 
 
 def test_an_unknown_field_in_a_stored_specification_is_named():
