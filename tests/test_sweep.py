@@ -239,7 +239,9 @@ def test_thesis_study_tiny(tmp_path):
         assert float(shown_hv[case]["hv_sweep"]) == pytest.approx(hv.loc[case, "hv_sweep"],
                                                                   rel=5e-4)
     assert len(hv) == 2
-    assert f"Wall time of this session: {info['seconds']:.0f} s" in report
+    # the report prints the wall time to whole seconds, info holds it to 0.1 s
+    shown = re.search(r"Wall time of this session: (\d+) s", report)
+    assert shown and abs(int(shown.group(1)) - info["seconds"]) <= 0.55
     with pytest.raises(FileExistsError):
         run_study(plan, tmp_path)
     again = run_study(plan, tmp_path, resume=True)  # everything there: only the report
