@@ -36,11 +36,12 @@ from fowt_mdo.study.console import UsageError
 logger = logging.getLogger("fowt_mdo.cli")
 PROG = "run_problem"
 #: the options that pick or shape a mode (argparse dests, in the order of the help)
-OPTIONS = ("pop_size", "generations", "seed", "resume", "n2", "sweep", "radii", "volumes")
+OPTIONS = ("pop_size", "generations", "seed", "resume", "trust_record", "n2", "sweep", "radii",
+           "volumes")
 #: the options each mode takes (besides --run-dir), and what to say of any other option
 #: given: "<option> does not apply to <what>"
 MODE_OPTIONS = {
-    "nsga2": ({"pop_size", "generations", "seed", "resume", "n2"},
+    "nsga2": ({"pop_size", "generations", "seed", "resume", "trust_record", "n2"},
               "an NSGA-II run (--radii and --volumes restrict a sweep: add --sweep)"),
     "sweep": ({"sweep", "radii", "volumes"},
               "--sweep (a sweep evaluates the grid once: no NSGA-II settings, --resume or --n2)"),
@@ -65,6 +66,9 @@ def _parser(with_problem: bool) -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, help="override the random seed")
     p.add_argument("--resume", action="store_true",
                    help="continue the record in the run folder from its last generation")
+    p.add_argument("--trust-record", action="store_true",
+                   help="with --resume: continue a record whose checkpoint this machine did not "
+                        "seal (written elsewhere or by an older version); it runs code from it")
     p.add_argument("--n2", action="store_true", help="write n2.html in the run folder and stop")
     p.add_argument("--sweep", action="store_true",
                    help="evaluate the thesis's full-factorial grid instead of running NSGA-II")
@@ -195,7 +199,10 @@ def _dispatch(study, args) -> int:
         return run.campaign(study, args.run_dir, resume=args.resume)
     if mode == "sweep":
         return run.sweep(study, args.run_dir, radii=args.radii, n_volumes=args.volumes)
-    return run.optimise(study, args.run_dir, resume=args.resume, n2=args.n2)
+    if args.trust_record and not args.resume:
+        raise UsageError("--trust-record goes with --resume")
+    return run.optimise(study, args.run_dir, resume=args.resume, n2=args.n2,
+                        trust_record=args.trust_record)
 
 
 def _check_options(mode: str, args) -> None:

@@ -10,6 +10,7 @@ safety and real runs, mostly in subprocesses). ``pytest -m unit`` runs one kind.
 """
 
 import os
+import tempfile
 
 import pandas as pd
 import pytest
@@ -21,6 +22,11 @@ import pytest
 if not any(key in os.environ for key in ("OMPI_COMM_WORLD_SIZE", "PMI_SIZE")):
     os.environ.setdefault("OPENMDAO_USE_MPI", "0")
 
+# The key that seals NSGA-II checkpoints (fowt_mdo.optimise.checkpoint_seal): one for the
+# whole session, outside the user's home, inherited by the runs the tests start.
+os.environ.setdefault("FOWT_MDO_KEY", os.path.join(tempfile.mkdtemp(prefix="fowt_mdo_key_"),
+                                                   "checkpoint.key"))
+
 KINDS = ("unit", "integration", "end_to_end")
 #: the kind of the tests of each module
 MODULE_KIND = {
@@ -30,7 +36,8 @@ MODULE_KIND = {
     "test_model": "integration", "test_evaluate_workers": "integration",
     "test_properties": "integration", "test_recorder": "integration",
     "test_resume": "integration", "test_sweep": "integration",
-    "test_cli": "end_to_end", "test_crash_safety": "end_to_end", "test_mpi": "end_to_end",
+    "test_cli": "end_to_end", "test_checkpoint_seal": "end_to_end",
+    "test_crash_safety": "end_to_end", "test_mpi": "end_to_end",
     "test_newcomer": "end_to_end", "test_notebooks": "end_to_end",
     "test_physical_guards": "end_to_end", "test_study_checks": "end_to_end",
 }

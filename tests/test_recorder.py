@@ -11,6 +11,7 @@ import pytest
 from toy_problem import build_toy, run_toy
 
 from fowt_mdo import constants
+from fowt_mdo.optimise.checkpoint_seal import unseal
 from fowt_mdo.physics import criteria
 from fowt_mdo.recorders import HDF5Recorder, RecordError, read_run
 from fowt_mdo.recorders.reader import read_metadata
@@ -51,7 +52,8 @@ def test_round_trip_of_a_toy_run(tmp_path):
     np.testing.assert_allclose(run.pareto.loc[driver.pareto_ids, ["f1", "f2"]],
                                driver.pareto["F"])
     assert run.pareto["acceptable"].all()
-    assert pickle.loads(run.checkpoint).n_gen == 7  # pymoo counts the next generation
+    # sealed (fowt_mdo.optimise.checkpoint_seal); pymoo counts the next generation
+    assert pickle.loads(unseal(run.checkpoint)).n_gen == 7
     # metadata
     meta = run.metadata
     assert meta["problem"] == "toy" and meta["seed"] == 5 and meta["status"] == "complete"

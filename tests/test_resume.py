@@ -88,7 +88,9 @@ def test_checkpoint_written_before_the_layers_resumes(tmp_path, monkeypatch):
 
     run_toy(tmp_path / "long.h5", generations=4)
     run_toy(tmp_path / "old.h5", generations=2)
-    algorithm = pickle.loads(load_checkpoint(tmp_path / "old.h5"))
+    from fowt_mdo.optimise.checkpoint_seal import unseal
+
+    algorithm = pickle.loads(unseal(load_checkpoint(tmp_path / "old.h5")))
     old_home = types.ModuleType("fowt_mdo.driver")
     old_home._ModelProblem = nsga2._ModelProblem
     with monkeypatch.context() as mp:   # pickle it as the old layout did
@@ -97,7 +99,7 @@ def test_checkpoint_written_before_the_layers_resumes(tmp_path, monkeypatch):
         blob = pickle.dumps(algorithm)
     assert b"fowt_mdo.driver" in blob and "fowt_mdo.driver" not in sys.modules
     monkeypatch.setattr(toy_problem, "load_checkpoint", lambda record: blob)
-    run_toy(tmp_path / "old.h5", resume=True, generations=4)
+    run_toy(tmp_path / "old.h5", resume=True, trusted=True, generations=4)
     _assert_same_run(read_run(tmp_path / "old.h5"), read_run(tmp_path / "long.h5"))
 
 

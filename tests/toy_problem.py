@@ -71,7 +71,7 @@ def build_toy(*, num_designs=1, fail_above=np.inf, pop_size=12, generations=6, s
     return prob
 
 
-def run_toy(record, *, resume=False, recorder_cls=HDF5Recorder, **options):
+def run_toy(record, *, resume=False, trusted=False, recorder_cls=HDF5Recorder, **options):
     """Run the toy problem recording to ``record``; resume it when asked. Return the problem."""
     spec = {**SPEC, **{k: v for k, v in options.items() if k in SPEC}}
     prob = build_toy(**options)
@@ -80,7 +80,7 @@ def run_toy(record, *, resume=False, recorder_cls=HDF5Recorder, **options):
     prob.driver.add_recorder(rec)
     prob.setup()
     if resume:
-        prob.driver.resume_from(load_checkpoint(record))
+        prob.driver.resume_from(load_checkpoint(record), trusted=trusted)
     prob.run_driver()
     prob.cleanup()
     return prob

@@ -68,6 +68,7 @@ class NSGA2Driver(BatchedDriver):
         self.pareto_ids = np.zeros(0, dtype=np.int64)
         self.pareto = {"X": None, "F": None}
         self._checkpoint = None
+        self._trusted = False
         self._ranks = None
         self._next_case_id = 0
 
@@ -88,9 +89,11 @@ class NSGA2Driver(BatchedDriver):
         super()._setup_driver(problem)
         self._ranks = driver_mpi.ranks_for(self)
 
-    def resume_from(self, checkpoint: bytes) -> None:
-        """Continue from a checkpoint (``GenerationReport.checkpoint``) at the next run."""
+    def resume_from(self, checkpoint: bytes, *, trusted: bool = False) -> None:
+        """Continue from a checkpoint (``GenerationReport.checkpoint``) at the next run;
+        one not sealed on this machine only if ``trusted`` (:mod:`.checkpoint_seal`)."""
         self._checkpoint = checkpoint
+        self._trusted = trusted
 
     def run(self):
         """Run NSGA-II to its last generation; return True when no design is acceptable.
@@ -111,8 +114,8 @@ class NSGA2Driver(BatchedDriver):
         problem.evaluate_batch = self._evaluate_population
         sizes = {"pop_size": self.options["pop_size"], "generations": self.options["generations"]}
         if self._checkpoint is not None:
-            self.algorithm = nsga2_state.restore_algorithm(self._checkpoint, problem,
-                                                           owner=self.msginfo, **sizes)
+            self.algorithm = nsga2_state.restore_algorithm(
+                self._checkpoint, problem, owner=self.msginfo, trusted=self._trusted, **sizes)
         else:
             self.algorithm = nsga2_state.new_algorithm(problem, seed=self.options["seed"],
                                                        **sizes)

@@ -22,6 +22,7 @@ import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.termination.max_gen import MaximumGenerationTermination
 
+from fowt_mdo.optimise import checkpoint_seal
 from fowt_mdo.optimise.base import GenerationReport
 
 logger = logging.getLogger(__name__)
@@ -50,7 +51,8 @@ def new_algorithm(problem, *, pop_size, generations, seed):
     return algorithm
 
 
-def restore_algorithm(checkpoint: bytes, problem, *, pop_size, generations, owner: str):
+def restore_algorithm(checkpoint: bytes, problem, *, pop_size, generations, owner: str,
+                      trusted: bool = False):
     """The algorithm of a checkpoint, set to continue on ``problem`` up to ``generations``.
 
     Parameters
@@ -70,7 +72,8 @@ def restore_algorithm(checkpoint: bytes, problem, *, pop_size, generations, owne
     RuntimeError
         The checkpoint belongs to another problem or another population size.
     """
-    algorithm = _CheckpointUnpickler(io.BytesIO(checkpoint)).load()
+    payload = checkpoint_seal.unseal(checkpoint, trusted=trusted)  # before any unpickling
+    algorithm = _CheckpointUnpickler(io.BytesIO(payload)).load()
     old = algorithm.problem
     if (old.n_var, old.n_obj, old.n_ieq_constr, old.n_eq_constr) != (
             problem.n_var, problem.n_obj, problem.n_ieq_constr, problem.n_eq_constr) \
@@ -117,7 +120,7 @@ def generation_report(algorithm, generation, n_generations, elapsed, eta,
                     "rank": _column(pop, "rank", -1).astype(np.int64),
                     "crowding": _column(pop, "crowding", np.nan)},
         pareto_ids=front.get("case_id").astype(np.int64),
-        checkpoint=pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL),
+        checkpoint=checkpoint_seal.seal(pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL)),
         final=not algorithm.has_next() if final is None else final)
 
 

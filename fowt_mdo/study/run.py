@@ -37,9 +37,11 @@ RECORD = "record.h5"
 
 
 # ---------------------------------------------------------------------- NSGA-II
-def optimise(study, run_dir=None, *, resume: bool = False, n2: bool = False) -> int:
+def optimise(study, run_dir=None, *, resume: bool = False, n2: bool = False,
+             trust_record: bool = False) -> int:
     """NSGA-II on ``study`` into ``run_dir`` (default ``runs/<name>/``), then its report;
-    ``n2`` writes ``n2.html`` there instead and stops."""
+    ``n2`` writes ``n2.html`` there instead and stops; ``trust_record`` resumes a checkpoint
+    not sealed on this machine (:mod:`fowt_mdo.optimise.checkpoint_seal`)."""
     from fowt_mdo.optimise import mpi
 
     run_dir = Path("runs") / study.name if run_dir is None else Path(run_dir)
@@ -58,7 +60,7 @@ def optimise(study, run_dir=None, *, resume: bool = False, n2: bool = False) -> 
         return _write_n2(prob, run_dir)
     with locked_and_logged(run_dir):
         try:
-            if _plan(study, resume, prob, recorder, record):
+            if _plan(study, resume, prob, recorder, record, trust_record):
                 _optimise(prob, record)
             _finish(study, record, run_dir)
         finally:
@@ -75,7 +77,7 @@ def _write_n2(prob, run_dir: Path) -> int:
     return 0
 
 
-def _plan(study, resume: bool, prob, recorder, record: Path) -> bool:
+def _plan(study, resume: bool, prob, recorder, record: Path, trusted: bool = False) -> bool:
     """Check the record against the run; return True when generations remain to run."""
     from fowt_mdo.recorders import RecordError, check_same_problem, load_checkpoint
     from fowt_mdo.recorders.resume import remove_stale_temp
@@ -96,8 +98,15 @@ def _plan(study, resume: bool, prob, recorder, record: Path) -> bool:
     if done >= study.generations:
         logger.info("%s already holds %d generations: nothing to evaluate", record, done)
         return False
+    from fowt_mdo.optimise import checkpoint_seal
+
+    if not (trusted or checkpoint_seal.is_sealed_here(checkpoint)):
+        try:
+            checkpoint_seal.unseal(checkpoint)
+        except checkpoint_seal.UntrustedCheckpoint as err:
+            raise UsageError(f"--resume: {record}: {err}") from None
     recorder.append = True
-    prob.driver.resume_from(checkpoint)
+    prob.driver.resume_from(checkpoint, trusted=trusted)
     return True
 
 
