@@ -11,6 +11,7 @@ import pytest
 
 from fowt_mdo.constants import PITCH, RHO_WATER, TONNE, G
 from fowt_mdo.physics import dynamics, turbine, waves
+from fowt_mdo.physics.mooring import moorpy_system
 from fowt_mdo.physics.mooring import system as mooring
 from fowt_mdo.study.evaluate import evaluate_designs
 from fowt_mdo.study.model import build_problem
@@ -58,7 +59,7 @@ def test_static_offset_equals_moorpy_equilibrium(solved):
     ext = np.zeros((1, 6))
     ext[0, 0], ext[0, PITCH] = t["thrust"], t["moment"]
     d = CASES[kind]
-    ref = mooring.static_equilibrium_reference(
+    ref = moorpy_system.static_equilibrium_reference(
         kind, radius=d["radius"], draft=d["draft"], depth=d["water_depth"],
         angle_deg=d["line_angle"], line_length=p.get_val("mooring0.line_length"),
         f3=p.get_val("mooring0.f3"), c_hydro=p.get_val("hydrostatics.c_hydro"),

@@ -34,6 +34,7 @@ from fowt_mdo.constants import (
     G,
 )
 from fowt_mdo.physics.mooring import batch as mooring_batch
+from fowt_mdo.physics.mooring import moorpy_system
 from fowt_mdo.physics.mooring import system as mooring
 from fowt_mdo.physics.mooring.lines import hanging_length
 from fowt_mdo.physics.rigid_body import euler_rate_matrix
@@ -156,7 +157,7 @@ def test_tensions_and_sensitivities_against_moorpy_lines(kind, solver):
     """Tensions equal MoorPy's ``Line.TB``; dT/dxi vs central FD of them (rtol 1e-5)."""
     geo, _ = _design(kind, solver)
     scalars = {key: float(np.ravel(val)[0]) for key, val in geo.items()}
-    ms = mooring.build_system(kind, **scalars)
+    ms = moorpy_system.build_system(kind, **scalars)
     body = ms.bodyList[0]
     first_line = {g: g * LINES_PER_GROUP for g in (WINDWARD_GROUP, LEEWARD_GROUP)}
 
@@ -178,7 +179,7 @@ def test_force_and_stiffness_equal_moorpy_body(kind, solver):
     """Our 4-line assembly vs MoorPy's 8-line Body (getForces, getStiffnessA x Euler map)."""
     geo, _ = _design(kind, solver)
     scalars = {key: float(np.ravel(val)[0]) for key, val in geo.items()}
-    ms = mooring.build_system(kind, **scalars)
+    ms = moorpy_system.build_system(kind, **scalars)
     body = ms.bodyList[0]
     xi = np.array([4.0, 0.3, -0.04, 0.002, 0.013, 0.003])
     body.setPosition(xi)
@@ -248,7 +249,7 @@ def test_static_reference_against_linear_estimate_for_small_thrust(kind):
     geo, z = _design(kind)
     c = _c_hydro(geo["radius"])
     ext = np.array([THRUST, 0, 0, 0, MOMENT, 0]) * 0.02
-    xi = mooring.static_equilibrium_reference(kind, f3=z["f3"], c_hydro=c, external_force=ext,
+    xi = moorpy_system.static_equilibrium_reference(kind, f3=z["f3"], c_hydro=c, external_force=ext,
                                               **geo)[0]
     k0 = mooring.at_offset(kind, offset=np.zeros(6), **geo)["stiffness"][0]
     xi_lin = np.linalg.solve(k0 + c, ext)
@@ -262,7 +263,7 @@ def test_static_reference_balances_our_force_at_rated_thrust(kind):
     geo, z = _design(kind)
     c = _c_hydro(geo["radius"])
     ext = np.array([THRUST, 0, 0, 0, MOMENT, 0])
-    xi = mooring.static_equilibrium_reference(kind, f3=z["f3"], c_hydro=c, external_force=ext,
+    xi = moorpy_system.static_equilibrium_reference(kind, f3=z["f3"], c_hydro=c, external_force=ext,
                                               **geo)[0]
     assert xi[PITCH] > 0.0                       # tower top toward +x
     # taut 45 deg lines on the wide, shallow hull couple pitch into surge (K15 > 0):

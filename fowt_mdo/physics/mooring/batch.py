@@ -10,7 +10,7 @@ lengths for a pretension. Two engines, chosen by ``line_solver``, solve the cate
 ``"moorpy"``
     MoorPy's catenary one line at a time (:func:`.lines.solve_line`,
     :func:`.lines.moorpy_catenaries`): the reference the tests compare the other with, and
-    the lines of :func:`.system.build_system`.
+    the lines of :func:`.moorpy_system.build_system`.
 
 Length for a pretension (both engines)
 --------------------------------------
