@@ -3,13 +3,15 @@
 1. Designs per second: ``evaluate_designs`` on random designs of each class across the
    thesis's design space (radius 4-22 m, volume 2000-15000 m^3, class pretension ranges),
    both sea states (each design evaluated at Hs 6 and 10 m, so a "design" here is two rows),
-   in one process and with ``workers=2`` (two processes, :mod:`fowt_mdo.study.workers`); median
-   of ``--repeats`` runs after a warm-up, both measured in the same run.
+   in one process and with ``workers=2`` (two processes, :mod:`fowt_mdo.study.workers`), for
+   the best-estimate and the thesis's physics alternated in the same run; median of
+   ``--repeats`` runs after a warm-up.
 2. Peak memory of a 10 000-design sweep: the thesis grid of the TLP at 200 m, Hs 6 and
    10 m (2 x 5439 = 10 878 rows) through ``evaluate_designs`` in a fresh process; peak
    resident set size from ``getrusage``.
 
-Usage: ``python benchmarks/bench_throughput.py [--designs 1000] [--repeats 3]``.
+Usage: ``python benchmarks/bench_throughput.py [--designs 1000] [--repeats 3] [--workers 1,2]
+[--physics best,thesis] [--opt wall_wave=incident]``.
 """
 
 from __future__ import annotations
@@ -54,36 +56,61 @@ def random_designs(kind: str, n: int, seed: int = 0) -> pd.DataFrame:
     return pd.concat([base.assign(hs_m=hs) for hs in (6.0, 10.0)], ignore_index=True)
 
 
-def throughput(n: int, repeats: int, workers: int) -> dict:
-    """Designs per second of each class with ``workers`` processes (median of ``repeats``)."""
+def throughput(n: int, repeats: int, workers: int, variants: dict) -> dict:
+    """Designs per second of each class and model variant with ``workers`` processes:
+    median of ``repeats`` runs, the variants alternated within each repeat so that they
+    share the machine's noise. ``variants``: name -> options of ``evaluate_designs``."""
     from fowt_mdo.study.evaluate import evaluate_designs
 
-    out = {}
+    out = {name: {} for name in variants}
     for kind in ("tlp", "slack", "taut"):
         rows = random_designs(kind, n)
-        evaluate_designs(rows, workers=workers)  # warm-up: imports, set-up problems, pool
-        times = []
+        times = {name: [] for name in variants}
+        for opts in variants.values():
+            evaluate_designs(rows, workers=workers, **opts)  # warm-up: set-up problems, pool
         for _ in range(repeats):
-            t = time.perf_counter()
-            evaluate_designs(rows, workers=workers)
-            times.append(time.perf_counter() - t)
-        out[kind] = n / statistics.median(times)
+            for name, opts in variants.items():
+                t = time.perf_counter()
+                evaluate_designs(rows, workers=workers, **opts)
+                times[name].append(time.perf_counter() - t)
+        for name in variants:
+            out[name][kind] = n / statistics.median(times[name])
     return out
+
+
+def option_pair(text):
+    """``key=value`` of a command line into (key, float or str)."""
+    key, _, value = text.partition("=")
+    try:
+        return key, float(value)
+    except ValueError:
+        return key, value
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--designs", type=int, default=1000)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--workers", default="1,2", help="comma-separated process counts")
+    parser.add_argument("--physics", default="best,thesis",
+                        help="comma-separated variants: a preset, optionally with overrides "
+                             "as preset+key=value+key=value")
+    parser.add_argument("--opt", action="append", default=[], type=option_pair,
+                        help="a physics option of every variant, key=value")
     parser.add_argument("--no-sweep", action="store_true", help="skip the memory measurement")
     args = parser.parse_args(argv)
+    variants = {}
+    for text in args.physics.split(","):
+        preset, *extra = text.split("+")
+        variants[text] = dict(args.opt, **dict(option_pair(e) for e in extra), physics=preset)
     print(f"load average {os.getloadavg()[0]:.1f}; {args.designs} designs per class, "
-          f"both sea states, medians of {args.repeats}")
-    rates = {w: throughput(args.designs, args.repeats, w) for w in (1, 2)}
-    for kind in rates[1]:
-        one, two = rates[1][kind], rates[2][kind]
-        print(f"  {kind:<6} one process {one:6.0f} designs/s ({2 * one:.0f} rows/s); "
-              f"workers=2 {two:6.0f} designs/s ({2 * two:.0f} rows/s), {two / one:.2f}x")
+          f"both sea states, medians of {args.repeats}, options {dict(args.opt)}")
+    for workers in (int(w) for w in args.workers.split(",")):
+        rates = throughput(args.designs, args.repeats, workers, variants)
+        for name, by_kind in rates.items():
+            text = ", ".join(f"{k} {v:.0f}" for k, v in by_kind.items())
+            print(f"  workers={workers} physics={name}: {text} designs/s "
+                  f"(x2 rows/s); slowest {min(by_kind.values()):.0f}")
     print(f"load average at the end {os.getloadavg()[0]:.1f}")
     if not args.no_sweep:
         proc = subprocess.run([sys.executable, "-c", SWEEP_CHILD], capture_output=True,

@@ -167,15 +167,22 @@ on 2 cores.
     return intro + "\n".join(sections)
 
 
-def main(argv=None):
-    """Command-line entry point; see the module docstring."""
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--hulls", nargs="+", default=list(HULLS), choices=list(HULLS))
-    parser.add_argument("--levels", nargs="+", default=list(LEVELS))
+def reference_arguments(argv, description, hulls, levels):
+    """Parsed ``--hulls --levels --out-dir`` of a reference-generating script (this one and
+    ``make_wall_reference.py``), logging set up and the output folder made."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--hulls", nargs="+", default=list(hulls), choices=list(hulls))
+    parser.add_argument("--levels", nargs="+", default=list(levels))
     parser.add_argument("--out-dir", type=Path, default=DATA_DIR)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
     args.out_dir.mkdir(parents=True, exist_ok=True)
+    return args
+
+
+def main(argv=None):
+    """Command-line entry point; see the module docstring."""
+    args = reference_arguments(argv, __doc__.splitlines()[0], HULLS, LEVELS)
     sections, start = [], time.perf_counter()
     for name in args.hulls:
         radius, draft, depth = HULLS[name]

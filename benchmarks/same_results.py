@@ -1,5 +1,9 @@
 """Does the model still give the same results? Stored "before" numbers against a fresh run.
 
+"The same" is the thesis's physics (``physics="thesis"``) with the stability convention of
+the whole system, the model as it was before the physics switch (issue 13); versions before
+the switch are run as they are.
+
 Three checks, for restructurings that must not change the physics (the house's rebuild):
 
 1. **Design outputs**: every numeric output of :func:`evaluate_designs` for the thesis's
@@ -85,9 +89,15 @@ def design_table() -> pd.DataFrame:
     return pd.concat([p[cols] for p in parts], ignore_index=True)
 
 
+THESIS_PHYSICS = {"physics": "thesis", "stability_convention": "system"}
+
+
 def evaluate_table() -> pd.DataFrame:
     evaluate_designs = _api()[0]
-    return evaluate_designs(design_table())
+    try:
+        return evaluate_designs(design_table(), **THESIS_PHYSICS)
+    except TypeError:          # a version before the physics switch
+        return evaluate_designs(design_table())
 
 
 def _split(df: pd.DataFrame):
@@ -141,8 +151,30 @@ def _run(args, cwd):
         raise RuntimeError(f"{' '.join(map(str, args))} failed: {proc.stderr[-2000:]}")
 
 
+#: a problem script that runs another one's study with the thesis's physics
+THESIS_SCRIPT = """
+import dataclasses, runpy, sys
+from fowt_mdo.cli import run
+study = runpy.run_path({path!r})["study"]
+fields = {{f.name for f in dataclasses.fields(study)}}
+if "physics" in fields and hasattr(study, "criteria"):      # a Study after the switch
+    study = study.replace(physics="thesis",
+                          criteria={{**study.criteria, "stability_convention": "system"}})
+elif "physics" in fields:                                    # the ThesisStudy
+    study = dataclasses.replace(study, physics=("thesis",))
+if __name__ == "__main__":
+    run(study)
+"""
+
+
+def _thesis_script(tmp: Path, name: str) -> Path:
+    path = tmp / f"thesis_{name}.py"
+    path.write_text(THESIS_SCRIPT.format(path=str(REPO / "problems" / f"{name}.py")))
+    return path
+
+
 def _counts(tmp: Path) -> pd.DataFrame:
-    _run([REPO / "problems" / "thesis_study.py", "--run-dir", tmp / "study"], cwd=tmp)
+    _run([_thesis_script(tmp, "thesis_study"), "--run-dir", tmp / "study"], cwd=tmp)
     return pd.read_csv(tmp / "study" / "counts.csv")
 
 
@@ -153,7 +185,8 @@ def write_counts(tmp):
 
 def check_counts(tmp):
     now, before = _counts(tmp), pd.read_csv(STORE / "counts.csv")
-    same = now.equals(before)
+    same = list(before.columns) == list(now.columns[:before.shape[1]]) and \
+        now[before.columns].equals(before)
     return same, "counts: identical" if same else "counts: counts.csv differs"
 
 
@@ -162,7 +195,7 @@ def _front_volumes(tmp: Path) -> dict:
     out = {}
     for name in PROBLEMS:
         run_dir = tmp / name
-        _run([REPO / "problems" / f"{name}.py", "--run-dir", run_dir], cwd=tmp)
+        _run([_thesis_script(tmp, name), "--run-dir", run_dir], cwd=tmp)
         front = pd.read_csv(run_dir / "pareto.csv")
         out[name] = {"hypervolume": hypervolume(front) if len(front) else 0.0, "size": len(front)}
     return out

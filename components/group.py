@@ -7,13 +7,16 @@ connections (no ``promotes=["*"]``) so the N2 diagram shows who feeds whom::
            -> statics (implicit, batched Newton) -> mooring -> dynamics -> merit
 
 Design inputs are the promoted outputs of the ``design`` component: ``radius``, ``draft``,
-``water_depth``, ``line_tension``, ``line_angle``, ``hs``, each of shape (num_designs,).
+``water_depth``, ``line_tension``, ``line_angle``, ``hs``, each of shape (num_designs,), and
+the drag coefficients ``cd_side``, ``cd_keel`` (scalars; their defaults are the physics
+preset's, :mod:`fowt_mdo.physics.conventions`).
 """
 
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo.constants import DYNAMIC_PITCH_SIGMA, MOORING_TYPES, default_omega
+from fowt_mdo.constants import DYNAMIC_PITCH_SIGMA, MOORING_TYPES, N_RESOLVED, WIND_SPEED, default_omega
+from fowt_mdo.physics import conventions
 from fowt_mdo.physics.hydrodynamics import BACKENDS
 from fowt_mdo.physics.hydrostatics import CONVENTIONS
 from fowt_mdo.physics.waves import SPECTRA
@@ -55,6 +58,14 @@ class FOWTGroup(om.Group):
         o.declare("tp", default=None, types=(float, type(None)), desc="peak period [s]")
         o.declare("stability_convention", default="system", values=CONVENTIONS,
                   desc="C55 for the stability constraints: whole system or platform (thesis)")
+        thesis = conventions.PRESETS["thesis"]
+        for key in ("rotor", "grid", "natural_frequencies", "wall_wave"):
+            o.declare(key, default=thesis[key], values=conventions.CHOICES[key],
+                      desc=f"physics option {key} (fowt_mdo.physics.conventions)")
+        o.declare("cd_side", default=0.0, types=float, desc="Morison drag coefficient, side")
+        o.declare("cd_keel", default=0.0, types=float, desc="Morison drag coefficient, keel")
+        o.declare("grid_points", default=N_RESOLVED, types=int, desc="nodes of a resolved grid")
+        o.declare("wind_speed", default=WIND_SPEED, types=float, desc="hub wind speed [m/s]")
         o.declare("pitch_sigma", default=DYNAMIC_PITCH_SIGMA, types=float,
                   desc="sigma multiplier of the dynamic pitch constraint")
         o.declare("static_pitch_classes", default=("slack",), types=tuple,
@@ -67,17 +78,22 @@ class FOWTGroup(om.Group):
         ivc = om.IndepVarComp()
         for name, units, val, desc in DESIGN_INPUTS:
             ivc.add_output(name, val=np.full(n, val), units=units, desc=desc)
-        self.add_subsystem("design", ivc, promotes_outputs=[d[0] for d in DESIGN_INPUTS])
-        self.add_subsystem("turbine", TurbineComp())
+        ivc.add_output("cd_side", val=o["cd_side"], units=None, desc="Morison Cd of the hull's side")
+        ivc.add_output("cd_keel", val=o["cd_keel"], units=None, desc="Morison Cd of the keel")
+        self.add_subsystem("design", ivc, promotes_outputs=[d[0] for d in DESIGN_INPUTS]
+                           + ["cd_side", "cd_keel"])
+        self.add_subsystem("turbine", TurbineComp(rotor=o["rotor"], wind_speed=o["wind_speed"]))
         self.add_subsystem("mooring0", MooringZeroComp(mooring=kind, **nd))
         self.add_subsystem("platform", PlatformComp(**nd))
         self.add_subsystem("hydrostatics", HydrostaticsComp(**nd))
         self.add_subsystem("hydrodynamics", HydrodynamicsComp(
-            omega=o["omega"], backend=o["hydro_backend"], **nd))
+            omega=o["omega"], backend=o["hydro_backend"], wall=o["wall_wave"] == "total", **nd))
         self.add_subsystem("statics", StaticsComp(mooring=kind, **nd))
         self.add_subsystem("mooring", MooringOffsetComp(mooring=kind, **nd))
-        self.add_subsystem("dynamics", DynamicsComp(omega=o["omega"], spectrum=o["spectrum"],
-                                                    tp=o["tp"], **nd))
+        self.add_subsystem("dynamics", DynamicsComp(
+            omega=o["omega"], spectrum=o["spectrum"], tp=o["tp"], grid=o["grid"],
+            natural_frequencies=o["natural_frequencies"], wall_wave=o["wall_wave"],
+            grid_points=o["grid_points"], cd_side=o["cd_side"], cd_keel=o["cd_keel"], **nd))
         self.add_subsystem("merit", MeritComp(
             mooring=kind, stability_convention=o["stability_convention"],
             pitch_sigma=o["pitch_sigma"], static_pitch_classes=o["static_pitch_classes"], **nd))
@@ -88,12 +104,14 @@ class FOWTGroup(om.Group):
         _connect(self, "radius", [f"{b}.radius" for b in geo + (
             "platform", "hydrostatics", "hydrodynamics", "dynamics", "merit")])
         _connect(self, "draft", [f"{b}.draft" for b in geo + (
-            "platform", "hydrostatics", "hydrodynamics", "merit")])
+            "platform", "hydrostatics", "hydrodynamics", "dynamics", "merit")])
         _connect(self, "water_depth", [f"{b}.water_depth" for b in geo + (
             "hydrodynamics", "dynamics", "merit")])
         _connect(self, "line_angle", [f"{b}.line_angle" for b in geo])
         _connect(self, "line_tension", ["mooring0.line_tension", "merit.line_tension"])
         _connect(self, "hs", ["dynamics.hs", "merit.hs"])
+        self.connect("cd_side", "dynamics.cd_side")
+        self.connect("cd_keel", "dynamics.cd_keel")
         _connect(self, "turbine.mass", ["platform.turbine_mass", "hydrostatics.turbine_mass"])
         self.connect("turbine.cg_z", "hydrostatics.turbine_cg_z")
         _connect(self, "turbine.thrust", ["statics.thrust", "mooring.thrust"])
@@ -116,6 +134,9 @@ class FOWTGroup(om.Group):
         for v in ("added_mass", "damping", "excitation_re", "excitation_im"):
             self.connect(f"hydrodynamics.{v}", f"dynamics.{v}")
         self.connect("hydrodynamics.failed", "merit.hydro_failed")
+        if self.options["wall_wave"] == "total":
+            for v in ("wall_wave_re", "wall_wave_im", "wall_rad_re", "wall_rad_im"):
+                self.connect(f"hydrodynamics.{v}", f"dynamics.{v}")
         for v in ("surge", "heave", "pitch"):
             self.connect(f"statics.{v}", f"mooring.{v}")
         self.connect("statics.pitch", "merit.pitch_static")
@@ -128,3 +149,4 @@ class FOWTGroup(om.Group):
             self.connect(f"dynamics.{v}", f"merit.{v}")
         self.connect("dynamics.nacelle_rms_acc", "merit.nacelle_rms_acc_in")
         self.connect("dynamics.singular", "merit.singular")
+        self.connect("dynamics.drag_failed", "merit.drag_failed")

@@ -14,6 +14,8 @@ class HydrodynamicsComp(om.ExplicitComponent):
         self.options.declare("omega", types=np.ndarray, desc="frequency grid [rad/s]")
         self.options.declare("backend", default="analytic", values=BACKENDS,
                              desc="'analytic' (matched eigenfunctions) or 'bem' (Capytaine)")
+        self.options.declare("wall", default=False, types=bool,
+                             desc="also the wave elevation at the upwave wall (analytic)")
 
     def setup(self):
         n, nw = self.options["num_designs"], len(self.options["omega"])
@@ -28,6 +30,13 @@ class HydrodynamicsComp(om.ExplicitComponent):
                         desc="real part of the exciting force per unit wave amplitude [N/m, N]")
         self.add_output("excitation_im", shape=(n, nw, 6), units=None,
                         desc="imaginary part of the exciting force per unit wave amplitude")
+        if self.options["wall"]:
+            self.add_output("wall_wave_re", shape=(n, nw), units=None,
+                            desc="total (incident + diffracted) elevation at the upwave wall, real")
+            self.add_output("wall_wave_im", shape=(n, nw), units=None, desc="its imaginary part")
+            self.add_output("wall_rad_re", shape=(n, nw, 6), units=None,
+                            desc="elevation there radiated per unit amplitude of each mode, real")
+            self.add_output("wall_rad_im", shape=(n, nw, 6), units=None, desc="its imaginary part")
         self.add_output("failed", shape=n, units=None,
                         desc="1 where the coefficients could not be computed (set to 0)")
 
@@ -36,6 +45,15 @@ class HydrodynamicsComp(om.ExplicitComponent):
                                      self.options["omega"], backend=self.options["backend"])
         bad = ~(np.isfinite(a).reshape(len(a), -1).all(1) & np.isfinite(b).reshape(len(b), -1).all(1)
                 & np.isfinite(x).reshape(len(x), -1).all(1))
+        if self.options["wall"]:
+            from fowt_mdo.physics.hydrodynamics import batch_wall_elevation
+
+            eta, rad = batch_wall_elevation(inputs["radius"], inputs["draft"],
+                                            inputs["water_depth"], self.options["omega"])
+            bad |= ~(np.isfinite(eta).all(1) & np.isfinite(rad).reshape(len(rad), -1).all(1))
+            eta[bad], rad[bad] = 0.0, 0.0
+            outputs["wall_wave_re"], outputs["wall_wave_im"] = eta.real, eta.imag
+            outputs["wall_rad_re"], outputs["wall_rad_im"] = rad.real, rad.imag
         a[bad], b[bad], x[bad] = 0.0, 0.0, 0.0
         outputs["added_mass"], outputs["damping"] = a, b
         outputs["excitation_re"], outputs["excitation_im"] = x.real, x.imag

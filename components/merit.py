@@ -10,7 +10,7 @@ from fowt_mdo.physics.hydrostatics import CONVENTIONS
 _FLAG_INPUTS = {  # flag name -> input carrying it
     "mooring_zero_offset": "mooring_zero_failed", "static_equilibrium": "no_equilibrium",
     "mooring_offset": "mooring_offset_failed", "hydrodynamics": "hydro_failed",
-    "dynamics": "singular",
+    "dynamics": "singular", "drag_linearisation": "drag_failed",
 }
 
 

@@ -74,6 +74,20 @@ OMEGA_MAX = 4.0
 N_OMEGA = 80
 
 
+#: points of each design's resolved frequency grid in the best-estimate physics
+#: (:mod:`fowt_mdo.physics.spectral_grid`; half uniform on the base grid's band, half at the
+#: three coupled resonances): within 1 % of an 8000-point reference, benchmarks/bench_grid.py
+N_RESOLVED = 160
+
+#: Morison drag coefficients of the hull in the best-estimate physics: side (transverse
+#: flow past the cylinder) and keel (axial flow on the flat end disc). The values of the
+#: independent RAFT comparison (issue 13; RAFT's NREL 5 MW spar examples use Cd 0.8 on
+#: the column and 0.6 on its end); DNV-RP-C205 (2019) figure 6-6 gives 0.65-1.05 for a
+#: circular cylinder at post-critical Reynolds numbers, smooth to rough (marine growth)
+DRAG_CD_SIDE = 0.8
+DRAG_CD_KEEL = 0.6
+
+
 def default_omega(n: int = N_OMEGA, lo: float = OMEGA_MIN, hi: float = OMEGA_MAX) -> np.ndarray:
     """Return the default frequency grid [rad/s] (uniform, ``n`` points)."""
     return np.linspace(lo, hi, n)

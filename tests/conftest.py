@@ -32,7 +32,9 @@ KINDS = ("unit", "integration", "end_to_end")
 MODULE_KIND = {
     "test_catenary": "unit", "test_layers": "unit", "test_dynamics": "unit", "test_hydro_analytic": "unit",
     "test_hydro_bem": "unit", "test_mooring": "unit", "test_platform": "unit",
-    "test_waves_turbine": "unit",
+    "test_waves_turbine": "unit", "test_rotor": "unit", "test_wall_elevation": "unit",
+    "test_spectral_grid": "unit", "test_drag": "unit", "test_coupled_modes": "unit",
+    "test_physics_switch": "integration",
     "test_model": "integration", "test_evaluate_workers": "integration",
     "test_properties": "integration", "test_recorder": "integration",
     "test_resume": "integration", "test_sweep": "integration",

@@ -55,9 +55,8 @@ def test_closed_form_outputs_of_worked_example():
 def test_static_offset_equals_moorpy_equilibrium(solved):
     """The Newton solve inside OpenMDAO against MoorPy's own equilibrium solver."""
     kind, p = solved
-    t = turbine.properties()
     ext = np.zeros((1, 6))
-    ext[0, 0], ext[0, PITCH] = t["thrust"], t["moment"]
+    ext[0, 0], ext[0, PITCH] = p.get_val("turbine.thrust")[0], p.get_val("turbine.moment")[0]
     d = CASES[kind]
     ref = moorpy_system.static_equilibrium_reference(
         kind, radius=d["radius"], draft=d["draft"], depth=d["water_depth"],

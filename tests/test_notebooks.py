@@ -29,6 +29,7 @@ pytest.importorskip("ipykernel")
 
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 PRINTED = 1e-5  # relative: pandas' 6 significant digits
+PRINTED_ABS = 5e-7  # pandas' display precision: 6 digits after the point (0.024736)
 #: the worked example as notebook 01 sets it up (Tracy 2007 section 2)
 EXAMPLE = {"radius_m": 10.0, "draft_m": 29.125, "water_depth_m": 200.0, "mooring": "tlp",
            "line_tension_t": 488.0, "line_angle_deg": 90.0, "hs_m": 6.0}
@@ -124,7 +125,7 @@ def test_worked_example_tables_are_the_library_numbers(worked_example, example, 
     rms = _table(_cell(worked_example, "rms_motion"))["ours"]
     np.testing.assert_allclose(rms.to_numpy(), example[[
         "rms_surge_m", "rms_heave_m", "rms_pitch_deg", "nacelle_rms_acc_g", "windward_rms_t",
-        "leeward_rms_t", "free_surface_rms_m"]].to_numpy(float), rtol=PRINTED)
+        "leeward_rms_t", "free_surface_rms_m"]].to_numpy(float), rtol=PRINTED, atol=PRINTED_ABS)
 
 
 def test_worked_example_prints_the_spectrum_margins_and_objectives(worked_example, example):
@@ -161,11 +162,12 @@ def pareto_fronts(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def sweep_ours():
-    """The notebook's sweep, evaluated here row by row: by convention, acceptable and front."""
+    """The notebook's sweep, evaluated here row by row: by convention, acceptable and front
+    (the thesis study's case in the thesis's physics, as the notebook runs it)."""
     grid = thesis_grid(CASE[0], water_depth=CASE[1], hs=CASE[2], radii=RADII, n_volumes=N_VOLUMES)
     out = {}
     for convention in ("system", "thesis"):
-        rows = evaluate_designs(grid.drop(columns=["hull", "level"]),
+        rows = evaluate_designs(grid.drop(columns=["hull", "level"]), physics="thesis",
                                 stability_convention=convention)
         rows["max_tension_t"] = rows[["windward_max_t", "leeward_max_t"]].max(axis=1)
         ok = rows.acceptable.to_numpy(bool)

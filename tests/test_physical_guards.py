@@ -27,15 +27,15 @@ SCRIPT = '''import numpy as np
 from fowt_mdo.study.spec import Study
 study = Study("{name}", mooring="{mooring}", water_depth=200.0, hs=6.0, radius=(4.0, 22.0),
               draft=(2.0, 50.0), line_tension_t={tension}, pop_size={pop}, generations=2,
-              seed={seed}, omega={omega})
+              seed={seed}, omega={omega}, physics="{physics}")
 '''
 
 
-def _run(tmp_path, *, mooring, tension, pop=40, seed=2):
+def _run(tmp_path, *, mooring, tension, pop=40, seed=2, physics="best"):
     """Run the study through run_problem's main; return its record, read back."""
     script = tmp_path / f"{mooring}_guards.py"
     script.write_text(SCRIPT.format(name=f"{mooring}_guards", mooring=mooring, tension=tension,
-                                    pop=pop, seed=seed, omega=OMEGA))
+                                    pop=pop, seed=seed, omega=OMEGA, physics=physics))
     with contextlib.redirect_stdout(io.StringIO()):
         code = cli.main([str(script), "--run-dir", str(tmp_path / "run")])
     assert code == 0
@@ -61,8 +61,10 @@ def _with(cases, text):
 
 def test_tlp_bounds_with_slack_tendons_and_negative_ballast(tmp_path):
     """Pretensions down to 1 t and hulls up to 22 m x 50 m: tendons slack at the static
-    offset, no static equilibrium, negative ballast, slack under the waves."""
-    run = _run(tmp_path, mooring="tlp", tension=(1.0, 800.0))
+    offset, no static equilibrium, negative ballast, slack under the waves. The thesis's
+    physics: with its larger rotor damping two generations of 40 reach acceptable TLPs,
+    which the last assertion needs (the best estimate's 79 kN s/m leaves none this early)."""
+    run = _run(tmp_path, mooring="tlp", tension=(1.0, 800.0), physics="thesis")
     _check_the_run_went_on(run, 40)
     cases = run.cases
     for text in ("mooring failed at the static offset", "no static equilibrium under thrust",
@@ -104,7 +106,10 @@ def singular_heavy_hulls_and_light_ballast(monkeypatch):
 
 def test_singular_equations_of_motion_and_too_tall_ballast(
         tmp_path, singular_heavy_hulls_and_light_ballast):
-    run = _run(tmp_path, mooring="slack", tension=(30.0, 150.0))
+    """The thesis's physics, whose 6-dof impedance the fixture zeroes (the best estimate's
+    3 x 3 head-sea systems carry the drag's damping; their singular flag:
+    ``tests/test_drag.py``)."""
+    run = _run(tmp_path, mooring="slack", tension=(30.0, 150.0), physics="thesis")
     _check_the_run_went_on(run, 40)
     cases = run.cases
     singular = _with(cases, "equations of motion singular")

@@ -31,9 +31,14 @@ BAD = {
     "criteria": [{"nonsense": 1}, "x", {"stability_convention": "other"},
                  {"pitch_sigma": -1.0}, {"static_pitch_classes": "tlp"}],
     "batch": ["yes"],
+    "physics": ["fast", None],
+    "physics_options": [{"rotor": "fast"}, "x", {"cd_side": -1.0}, {"grid": "fine"},
+                        {"stability_convention": "thesis"}, {"drag": 1.0}],
+    "wind_speed": [0.0, 30.0, "calm"],
 }
 CASES = [(field, {field: value}) for field, values in BAD.items() for value in values]
-CASES += [("tp", {"spectrum": "jonswap"}), ("tp", {"spectrum": "jonswap", "tp": -1.0})]
+CASES += [("tp", {"spectrum": "jonswap"}), ("tp", {"spectrum": "jonswap", "tp": -1.0}),
+          ("wind_speed", {"physics": "thesis", "wind_speed": 9.0})]
 IDS = [f"{field}-{i}" for i, (field, _) in enumerate(CASES)]
 
 

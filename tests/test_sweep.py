@@ -169,6 +169,16 @@ def test_cli_sweep_end_to_end(tmp_path, capsys):
 
 
 # ---------------------------------------------------------------------- the thesis study
+#: today's counts.csv of the whole thesis study (thesis physics): its columns come first
+REGRESSION_COUNTS = Path(__file__).resolve().parents[1] / "benchmarks" / "same_results" / "counts.csv"
+#: the best estimate in these tests: the incident wave at the wall, for speed only (the
+#: total wave's solve is being sped up); the tests check the campaign, not the physics
+FAST_BEST = {"wall_wave": "incident"}
+TINY = {"pop_size": 4, "generations": 2, "workers": 1, "radii": (10.0,), "n_volumes": 2,
+        "physics_options": FAST_BEST}
+TINY_CASES = (("slack", 200.0, 6.0), ("slack", 60.0, 6.0))
+
+
 def _md_table(report, heading):
     """The first markdown table after ``heading``: {first cell: {column: cell text}}."""
     lines = report.split(heading, 1)[1].splitlines()
@@ -182,63 +192,96 @@ def _md_table(report, heading):
     return {row[0]: dict(zip(header, row)) for row in rows}
 
 
-def test_thesis_study_tiny(tmp_path):
+@pytest.fixture(scope="module")
+def tiny_study(tmp_path_factory):
+    """A tiny thesis study under both physics: (plan, run folder, run_study's info)."""
     from fowt_mdo.study.campaign import ThesisStudy, run_study
+
+    plan = ThesisStudy(cases=TINY_CASES, **TINY)
+    assert plan.physics == ("thesis", "best")  # the default: both
+    folder = tmp_path_factory.mktemp("thesis_study")
+    return plan, folder, run_study(plan, folder)
+
+
+def test_thesis_study_tiny(tiny_study):
+    from fowt_mdo.study.campaign import run_study
+    from fowt_mdo.study.campaign_cases import case_name, task_folder, task_kind
     from fowt_mdo.study.grid import LEVELS
     from fowt_mdo.study.report import report_table
 
-    plan = ThesisStudy(pop_size=4, generations=2, workers=1, radii=(10.0,), n_volumes=2,
-                       cases=(("slack", 200.0, 6.0), ("slack", 60.0, 6.0)))
-    info = run_study(plan, tmp_path)
+    plan, tmp_path, info = tiny_study
     counts = pd.read_csv(tmp_path / "counts.csv")
+    # today's columns first, unchanged (the thesis physics), then the best estimate's
+    today = list(pd.read_csv(REGRESSION_COUNTS, nrows=0).columns)
+    assert list(counts.columns[:len(today)]) == today
+    assert list(counts.columns[len(today):]) == [
+        f"{k}_{c}_best" for c in ("system", "thesis") for k in ("acceptable", "pareto")]
     assert list(counts.case) == ["slack_6m", "slack_6m_60m"]
     assert list(counts.thesis_acceptable) == [108, 1]
     report = (tmp_path / "report.md").read_text()
-    for heading in ("Design counts", "NSGA-II against the sweep", "60 m catenaries",
-                    "Named thesis designs", "Why our numbers differ"):
+    for heading in ("Design counts", "Thesis physics beside the best estimate",
+                    "NSGA-II against the sweep", "60 m catenaries", "Named thesis designs",
+                    "Why our numbers differ"):
         assert heading in report
     shown_counts = _md_table(report, "## Design counts")
     shown_hv = _md_table(report, "## NSGA-II against the sweep")
     hv = pd.read_csv(tmp_path / "hypervolume.csv", index_col="case")
     for row in counts.to_dict("records"):
         case, kind = row["case"], row["class"]
-        summary = json.loads((tmp_path / case / "sweep" / "summary.json").read_text())
-        sweep = read_run(tmp_path / case / "sweep" / "record.h5")
+        key = {case_name(*c): c for c in plan.cases}[case]
         grid = thesis_grid(kind, water_depth=row["depth_m"], hs=row["hs_m"], radii=plan.radii,
                            n_volumes=plan.n_volumes)
         # the thesis's own count is its whole grid: 777 hulls x the class's pretension levels
         assert row["thesis_designs"] == 777 * LEVELS[kind]
-        # 1 radius x 2 volumes x 1 slack level
-        assert row["designs"] == len(grid) == len(sweep.cases) == summary["designs"] == 2
-        for convention in ("system", "thesis"):
-            acceptable = summary["by_convention"][convention]["acceptable"]
-            pareto = summary["by_convention"][convention]["pareto"]
-            assert (row[f"acceptable_{convention}"], row[f"pareto_{convention}"]) == (
-                acceptable, pareto)
-            assert pareto <= acceptable <= row["designs"]
-        # the record's Pareto rows are the non-dominated ones among its acceptable rows
-        ok = sweep.cases.acceptable.to_numpy(bool)
-        f = sweep.cases[["nacelle_rms_acc", "displacement", "max_tension"]].to_numpy()
-        assert ok.sum() == row["acceptable_system"]
-        assert set(sweep.pareto.index) == set(np.flatnonzero(brute_force_front(f, ok)))
-        # the report shows the counts of counts.csv and the hypervolumes of hypervolume.csv
+        assert row["designs"] == len(grid) == 2  # 1 radius x 2 volumes x 1 slack level
+        for physics, sfx in (("thesis", ""), ("best", "_best")):
+            folder = task_folder(tmp_path, task_kind("sweep", physics), key)
+            assert folder == tmp_path / case / ("sweep" if physics == "thesis" else "best/sweep")
+            summary = json.loads((folder / "summary.json").read_text())
+            sweep = read_run(folder / "record.h5")
+            assert sweep.metadata["specification"]["physics"] == physics
+            assert len(sweep.cases) == summary["designs"] == row["designs"]
+            for convention in ("system", "thesis"):
+                acceptable = summary["by_convention"][convention]["acceptable"]
+                pareto = summary["by_convention"][convention]["pareto"]
+                assert (row[f"acceptable_{convention}{sfx}"], row[f"pareto_{convention}{sfx}"]) \
+                    == (acceptable, pareto)
+                assert pareto <= acceptable <= row["designs"]
+            # the record (system convention, both physics): its Pareto rows are the
+            # non-dominated ones among its acceptable rows
+            assert summary["stability_convention"] == "system"
+            ok = sweep.cases.acceptable.to_numpy(bool)
+            f = sweep.cases[["nacelle_rms_acc", "displacement", "max_tension"]].to_numpy()
+            assert ok.sum() == row[f"acceptable_system{sfx}"]
+            assert set(sweep.pareto.index) == set(np.flatnonzero(brute_force_front(f, ok)))
+            nsga = read_run(task_folder(tmp_path, task_kind("nsga2", physics), key) / "record.h5")
+            assert nsga.metadata["specification"]["physics"] == physics
+            assert hv.loc[case, f"sweep_designs{sfx}"] == row["designs"]
+            assert hv.loc[case, f"sweep_front{sfx}"] == row[f"pareto_system{sfx}"]
+            assert hv.loc[case, f"hv_sweep{sfx}"] == pytest.approx(
+                hypervolume(report_table(sweep.pareto)), rel=1e-12)
+            assert hv.loc[case, f"nsga2_evaluations{sfx}"] == len(nsga.cases) == 4 * 2
+            assert hv.loc[case, f"nsga2_front{sfx}"] == len(nsga.pareto)
+            # printed to 4 significant digits: within half a unit of the 4th
+            assert float(shown_hv[case][f"hv_sweep{sfx}"]) == pytest.approx(
+                hv.loc[case, f"hv_sweep{sfx}"], rel=5e-4)
+        # the report shows the counts of counts.csv, both physics
         for column in ("thesis_designs", "designs", "thesis_acceptable", "acceptable_system",
-                       "pareto_system", "acceptable_thesis", "pareto_thesis"):
+                       "pareto_system", "acceptable_thesis", "pareto_thesis",
+                       "acceptable_system_best", "pareto_system_best", "acceptable_thesis_best",
+                       "pareto_thesis_best"):
             assert float(shown_counts[case][column]) == row[column], (case, column)
         assert re.search(rf"{case}: {row['acceptable_thesis']} acceptable under the thesis "
                          rf"convention \({row['acceptable_system']} system; thesis "
                          rf"{row['thesis_acceptable']}\)", report), case
-        nsga = read_run(tmp_path / case / "nsga2" / "record.h5")
-        assert hv.loc[case, "sweep_designs"] == row["designs"]
-        assert hv.loc[case, "sweep_front"] == row["pareto_system"]
-        assert hv.loc[case, "hv_sweep"] == pytest.approx(hypervolume(report_table(sweep.pareto)),
-                                                         rel=1e-12)
-        assert hv.loc[case, "nsga2_evaluations"] == len(nsga.cases) == 4 * 2  # pop x generations
-        assert hv.loc[case, "nsga2_front"] == len(nsga.pareto)
-        # printed to 4 significant digits: within half a unit of the 4th
-        assert float(shown_hv[case]["hv_sweep"]) == pytest.approx(hv.loc[case, "hv_sweep"],
-                                                                  rel=5e-4)
     assert len(hv) == 2
+    change = pd.read_csv(tmp_path / "physics_change.csv", index_col="case")
+    for row in counts.to_dict("records"):
+        assert change.loc[row["case"], "acceptable_thesis change"] == (
+            row["acceptable_thesis_best"] - row["acceptable_thesis"])
+    merit = pd.read_csv(tmp_path / "figures_of_merit.csv")
+    assert len(merit) == 2 * 3 and (merit["designs compared"] == 2).all()
+    assert (merit[merit["figure of merit"] == "displacement [t]"]["median change %"] == 0).all()
     # the report prints the wall time to whole seconds, info holds it to 0.1 s
     shown = re.search(r"Wall time of this session: (\d+) s", report)
     assert shown and abs(int(shown.group(1)) - info["seconds"]) <= 0.55
@@ -248,29 +291,76 @@ def test_thesis_study_tiny(tmp_path):
     assert again["tasks"] == []
 
 
+def test_thesis_study_named_designs_under_each_physics(tiny_study):
+    """The thesis comparison names its physics: thesis_comparison.csv is the thesis
+    physics' (not the model's default, the best estimate), best/ holds the best estimate's."""
+    from fowt_mdo.study import thesis_comparison
+
+    _, tmp_path, _ = tiny_study
+    ours = pd.read_csv(tmp_path / "thesis_comparison.csv")
+    best = pd.read_csv(tmp_path / "best" / "thesis_comparison.csv")
+    assert list(ours.columns) == list(best.columns) == [
+        "convention", "design", "quantity", "thesis", "ours", "diff_pct"]
+    expect = thesis_comparison.run("system", physics="thesis")
+    np.testing.assert_allclose(ours[ours.convention == "system"]["ours"], expect["ours"],
+                               rtol=1e-12)
+    assert list(ours.quantity) == list(best.quantity)
+    moved = ours.set_index(["convention", "design", "quantity"])["ours"] != best.set_index(
+        ["convention", "design", "quantity"])["ours"]
+    assert moved.any()  # the two physics differ on the dynamic quantities
+    report = (tmp_path / "report.md").read_text()
+    assert "| quantity | thesis | ours | diff % | ours_best | diff %_best |" in report
+
+
+@pytest.mark.end_to_end
+def test_thesis_physics_counts_do_not_depend_on_the_best_estimate(tiny_study, tmp_path):
+    """physics=("thesis",) alone gives the same counts.csv as the thesis physics' columns of
+    a study under both, and its folder resumes under both running the best estimate only."""
+    import shutil
+
+    from fowt_mdo.study.campaign import run_study
+
+    plan, both, _ = tiny_study
+    alone = plan.replace(physics=("thesis",))
+    run_study(alone, tmp_path / "alone")
+    counts = pd.read_csv(tmp_path / "alone" / "counts.csv")
+    assert list(counts.columns) == list(pd.read_csv(REGRESSION_COUNTS, nrows=0).columns)
+    full = pd.read_csv(both / "counts.csv")
+    pd.testing.assert_frame_equal(counts, full[counts.columns])
+    assert not (tmp_path / "alone" / "best").exists()
+    shutil.copytree(tmp_path / "alone", tmp_path / "resumed")
+    info = run_study(plan, tmp_path / "resumed", resume=True)
+    assert info["tasks"] and all(t["kind"].startswith("best/") for t in info["tasks"])
+    assert len(info["tasks"]) == len(plan.tasks()) // 2
+    for name in ("counts.csv", "hypervolume.csv", "best/thesis_comparison.csv"):
+        assert (tmp_path / "resumed" / name).read_text() == (both / name).read_text()
+
+
 def test_thesis_study_on_two_workers_gives_the_same_results(tmp_path, caplog):
     """The tasks in the forked pool (fowt_mdo.study.workers) against one process: the same
-    counts, fronts, comparison and records, and the workers' progress all heard."""
+    counts, fronts, comparison and records under both physics, and the workers' progress
+    all heard."""
     import real_runs
 
     from fowt_mdo.study.campaign import ThesisStudy, run_study
-    from fowt_mdo.study.campaign_cases import case_name
+    from fowt_mdo.study.campaign_cases import task_folder
 
-    plan = ThesisStudy(pop_size=4, generations=2, workers=1, radii=(10.0,), n_volumes=2,
-                       cases=(("slack", 200.0, 6.0), ("tlp", 60.0, 6.0)))
+    plan = ThesisStudy(cases=(("slack", 200.0, 6.0), ("tlp", 60.0, 6.0)), **TINY)
     run_study(plan, tmp_path / "one")
     caplog.set_level("INFO", logger="fowt_mdo.study.campaign")
     info = run_study(plan.replace(workers=2), tmp_path / "two")
     assert sorted((t["kind"], t["case"]) for t in info["tasks"]) == sorted(
         (kind, case) for kind, case, _ in plan.tasks())
-    for name in ("counts.csv", "hypervolume.csv", "thesis_comparison.csv"):
+    for name in ("counts.csv", "hypervolume.csv", "thesis_comparison.csv",
+                 "best/thesis_comparison.csv", "physics_change.csv", "figures_of_merit.csv"):
         assert (tmp_path / "one" / name).read_text() == (tmp_path / "two" / name).read_text()
-    for case in plan.cases:
-        for kind in ("sweep", "nsga2"):
-            one, two = (real_runs.comparable(read_run(tmp_path / run / case_name(*case) / kind
-                                                      / "record.h5")) for run in ("one", "two"))
-            for a, b in zip(one, two):
-                pd.testing.assert_frame_equal(a, b)
+    for kind, case, _ in plan.tasks():
+        if case is None:
+            continue
+        one, two = (real_runs.comparable(read_run(task_folder(tmp_path / run, kind, case)
+                                                  / "record.h5")) for run in ("one", "two"))
+        for a, b in zip(one, two):
+            pd.testing.assert_frame_equal(a, b)
     total = sum(units for _, _, units in plan.tasks())
     last = [r.getMessage() for r in caplog.records if "thesis study " in r.getMessage()][-1]
-    assert "100%" in last and f"evaluations {total}/{total}" in last and "tasks 5/5" in last
+    assert "100%" in last and f"evaluations {total}/{total}" in last and "tasks 10/10" in last

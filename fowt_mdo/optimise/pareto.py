@@ -89,3 +89,17 @@ def hypervolume(table, *, scales=None, reference=HV_REFERENCE) -> float:
     if len(f) == 0:
         return 0.0
     return float(HV(ref_point=np.asarray(reference, float))(f))
+
+
+def dominated_share(a, b) -> float:
+    """Fraction of the designs of table ``a`` dominated by some design of table ``b`` (both
+    with the :data:`OBJECTIVE_COLUMNS`; NaN if ``a`` is empty)."""
+    if a.empty:
+        return np.nan
+    fa = a[list(OBJECTIVE_COLUMNS)].to_numpy(float)
+    fb = b[list(OBJECTIVE_COLUMNS)].to_numpy(float)
+    if fb.size == 0:
+        return 0.0
+    le = np.all(fb[None, :, :] <= fa[:, None, :], axis=2)
+    lt = np.any(fb[None, :, :] < fa[:, None, :], axis=2)
+    return float(np.mean(np.any(le & lt, axis=1)))

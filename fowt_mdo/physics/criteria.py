@@ -30,7 +30,7 @@ CONSTRAINT_NAMES = (
     "concrete_mass", "ballast_height", "volume_min", "volume_max", "solved",
 )
 FLAG_NAMES = ("invalid_input", "mooring_zero_offset", "static_equilibrium", "mooring_offset",
-              "hydrodynamics", "dynamics")
+              "hydrodynamics", "dynamics", "drag_linearisation")
 
 _MESSAGES = {
     "towing_stability": "towing C55 below 7.0e7 N m/rad",
@@ -53,6 +53,7 @@ _MESSAGES = {
     "mooring_offset": "mooring failed at the static offset",
     "hydrodynamics": "hydrodynamic coefficients not finite",
     "dynamics": "equations of motion singular",
+    "drag_linearisation": "drag linearisation did not converge",
 }
 
 

@@ -103,24 +103,43 @@ def natural_frequencies(omega, *, mass, added_mass, stiffness, modes=NATURAL_MOD
     return wn.reshape(n, k)
 
 
-def derived_raos(omega, xi, *, hub_height, radius, wavenumber, tension_sensitivity):
+def derived_raos(omega, xi, *, hub_height, radius, wavenumber, tension_sensitivity, wall=None):
     """Nacelle displacement and acceleration, line tensions and relative free surface RAOs.
+
+    ``omega`` (n_w,) common to all rows, or (n, n_w) each row's own grid; ``xi`` (n, n_w, 6).
+    ``wall``: None for the incident wave alone at the upwave wall (the thesis), or
+    ``(eta_wave (n, n_w), eta_rad (n, n_w, 6))``, the total elevation there per unit wave
+    amplitude and the elevation radiated per unit amplitude of each mode, so that the
+    relative free surface is ``xi3 + r xi5 - (eta_wave + sum_j eta_rad_j xi_j)``.
 
     Returns dict of complex arrays: ``nacelle`` (n, n_w), ``nacelle_acc`` (n, n_w),
     ``tension`` (n, n_w, 2) [N per m of wave], ``free_surface`` (n, n_w).
     """
-    w = np.asarray(omega, float)[None, :]
+    w = np.asarray(omega, float)
+    w = w[None, :] if w.ndim == 1 else w
     nac = xi[..., SURGE] + hub_height * xi[..., PITCH]
     r = np.asarray(radius, float)[:, None]
-    fs = xi[..., HEAVE] + r * xi[..., PITCH] - np.exp(1j * wavenumber * r)
+    if wall is None:
+        wave = np.exp(1j * wavenumber * r)
+    else:
+        wave = wall[0] + np.einsum("nfi,nfi->nf", wall[1], xi)
+    fs = xi[..., HEAVE] + r * xi[..., PITCH] - wave
     tension = np.einsum("nfi,nli->nfl", xi, tension_sensitivity)
     return {"nacelle": nac, "nacelle_acc": -(w**2) * nac, "tension": tension, "free_surface": fs}
 
 
-def rms(omega, rao, spectrum):
-    """``sqrt(integral |RAO|^2 S dw)`` over the frequency axis 1; ``spectrum`` (n, n_w)."""
+def rms(omega, rao, spectrum, weights=None):
+    """``sqrt(integral |RAO|^2 S dw)`` over the frequency axis 1; ``spectrum`` (n, n_w);
+    ``omega`` (n_w,) common, or (n, n_w) each row's grid; the trapezoidal rule, or the
+    quadrature ``weights`` (n, n_w) of a resolved grid (:mod:`.spectral_grid`)."""
+    if weights is not None:
+        p = np.abs(rao) ** 2
+        ws = np.asarray(weights, float) * np.asarray(spectrum, float)
+        return np.sqrt((p * (ws[..., None] if p.ndim == 3 else ws)).sum(axis=1))
     s = np.asarray(spectrum, float)
+    w = np.asarray(omega, float)
     p = np.abs(rao) ** 2
     if p.ndim == 3:
         s = s[..., None]
-    return np.sqrt(np.trapezoid(p * s, np.asarray(omega, float), axis=1))
+        w = w[..., None] if w.ndim == 2 else w
+    return np.sqrt(np.trapezoid(p * s, w, axis=1))

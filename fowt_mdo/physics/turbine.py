@@ -1,5 +1,10 @@
 """NREL 5 MW turbine: mass matrix, thrust and linearised aerodynamic damping.
 
+Two rotors (:func:`properties`): ``"thesis"``, Tracy's 800 kN at 11 m/s with the
+quasi-steady damping ``2T/U`` (the data file's operating point), and ``"bem"``, the
+blade-element-momentum table of the NREL 5 MW rotor and its control schedule at any wind
+speed of 3-25 m/s (:mod:`fowt_mdo.physics.rotor`).
+
 All numbers come from ``fowt_mdo/data/nrel5mw.yaml``, which cites its source for each
 (Jonkman et al., NREL/TP-500-38060, 2009). The turbine is three rigid parts — rotor (point
 mass at the hub with its diametral inertia), nacelle (point mass with its yaw inertia) and
@@ -16,7 +21,7 @@ from importlib import resources
 import numpy as np
 import yaml
 
-from fowt_mdo.constants import HUB_HEIGHT, PITCH, SURGE
+from fowt_mdo.constants import HUB_HEIGHT, PITCH, SURGE, WIND_SPEED
 from fowt_mdo.physics.rigid_body import combine, diag_inertia
 
 
@@ -48,9 +53,32 @@ def _tower_part(t: dict):
     return m, cg, diag_inertia(ixx, ixx, izz)
 
 
-@lru_cache(maxsize=1)
-def properties() -> dict:
-    """Mass properties, thrust and damping of the turbine.
+ROTORS = ("thesis", "bem")
+
+
+def rotor_loads(rotor: str = "thesis", wind_speed: float = WIND_SPEED):
+    """Thrust [N] and linearised aerodynamic damping along the wind [N s/m] of the rotor.
+
+    ``"thesis"`` exists only at its 11 m/s operating point (ValueError elsewhere).
+    """
+    if rotor == "thesis":
+        op = data()["operating_point"]
+        if abs(float(wind_speed) - op["wind_speed_m_s"]) > 1e-12:
+            raise ValueError(f"wind_speed: the thesis rotor is the {op['wind_speed_m_s']:g} m/s "
+                             f"operating point only, got {wind_speed!r} (use rotor='bem')")
+        return op["thrust_N"], 2.0 * op["thrust_N"] / op["wind_speed_m_s"]
+    if rotor == "bem":
+        from fowt_mdo.physics import rotor as bem_rotor
+
+        point = bem_rotor.operating_point(float(wind_speed))
+        return float(point["thrust"]), float(point["damping"])
+    raise ValueError(f"rotor: must be one of {', '.join(ROTORS)}, got {rotor!r}")
+
+
+@lru_cache(maxsize=16)
+def properties(rotor: str = "thesis", wind_speed: float = WIND_SPEED) -> dict:
+    """Mass properties, thrust and damping of the turbine with the rotor ``rotor`` at
+    ``wind_speed`` [m/s] (:func:`rotor_loads`).
 
     Returns
     -------
@@ -64,16 +92,14 @@ def properties() -> dict:
     if abs(hub - HUB_HEIGHT) > 1e-9:
         raise ValueError("hub height of the data file differs from constants.HUB_HEIGHT")
     i_diam = rot["polar_inertia_kg_m2"] / 2.0  # three-bladed rotor: any diametral axis
-    rotor = (rot["mass_kg"], np.array([rot["overhang_m"], 0.0, hub]),
+    hub_part = (rot["mass_kg"], np.array([rot["overhang_m"], 0.0, hub]),
              diag_inertia(rot["polar_inertia_kg_m2"], i_diam, i_diam))
     z_nac = tow["base_elevation_m"] + tow["height_m"] + nac["cm_above_yaw_bearing_m"]
     nacelle = (nac["mass_kg"], np.array([nac["cm_downwind_of_yaw_axis_m"], 0.0, z_nac]),
                diag_inertia(0.0, 0.0, nac["yaw_inertia_kg_m2"]))
     tower = _tower_part(tow)
-    mass, cg, mmat = combine([rotor, nacelle, tower])
-    op = d["operating_point"]
-    thrust = op["thrust_N"]
-    b = 2.0 * thrust / op["wind_speed_m_s"]
+    mass, cg, mmat = combine([hub_part, nacelle, tower])
+    thrust, b = rotor_loads(rotor, wind_speed)
     lever = np.zeros(6)
     lever[SURGE], lever[PITCH] = 1.0, hub
     return {

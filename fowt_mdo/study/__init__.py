@@ -3,7 +3,8 @@
 The :class:`Study` of a problem script (:mod:`.spec`) and the model builder (:mod:`.model`);
 what ``run_problem`` runs in a run folder (:mod:`.run`): NSGA-II, the thesis's grid
 (:mod:`.grid`, :mod:`.sweep`) or the ten-case thesis campaign (:mod:`.campaign`, its cases
-:mod:`.campaign_cases`, its report :mod:`.campaign_report` and :mod:`.campaign_notes`);
+:mod:`.campaign_cases`, its report :mod:`.campaign_report`, :mod:`.campaign_notes` and
+:mod:`.campaign_physics`, the thesis physics beside the best estimate);
 table evaluation (:mod:`.evaluate`, ``fowt-evaluate``) and the comparison with the thesis
 (:mod:`.thesis_comparison`, ``fowt-thesis``); the run's tables and plots (:mod:`.report`),
 worker processes (:mod:`.workers`), logging and one-line errors (:mod:`.console`).

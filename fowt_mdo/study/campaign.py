@@ -1,20 +1,33 @@
 """The thesis's whole study in one command: ``run_problem problems/thesis_study.py``.
 
 A :class:`ThesisStudy` runs the ten (class, depth, Hs) cases of Tracy (2007) listed in
-``fowt_mdo/data/README.md`` (:data:`fowt_mdo.study.campaign_cases.CASES`). Per case it runs
+``fowt_mdo/data/README.md`` (:data:`fowt_mdo.study.campaign_cases.CASES`) under each
+physics of :attr:`ThesisStudy.physics` (default both: ``"thesis"``, Tracy's model, and
+``"best"``, the best estimate, :mod:`fowt_mdo.physics.conventions`), so that the report
+puts the two side by side. Per case and physics it runs
 
-- the full-factorial sweep of the thesis's grid (:mod:`fowt_mdo.study.sweep`) into
-  ``<run_dir>/<case>/sweep/``, counting acceptable and Pareto designs under both stability
-  conventions from one evaluation;
-- an NSGA-II run on the continuous design space into ``<run_dir>/<case>/nsga2/``
-  (default population 100 x 40 generations, :attr:`ThesisStudy.pop_size`: 4000
-  evaluations, fewer than the TLP grid's 5439), for the hypervolume comparison with the
-  sweep;
+- the full-factorial sweep of the thesis's grid (:mod:`fowt_mdo.study.sweep`), counting
+  acceptable and Pareto designs under both stability conventions from one evaluation;
+- an NSGA-II run on the continuous design space (default population 100 x 40 generations,
+  :attr:`ThesisStudy.pop_size`: 4000 evaluations, fewer than the TLP grid's 5439), for the
+  hypervolume comparison with the sweep;
 
-and once the named thesis designs under both conventions
-(:mod:`fowt_mdo.study.thesis_comparison`). Then
+and per physics the named thesis designs under both conventions
+(:mod:`fowt_mdo.study.thesis_comparison`, its physics named explicitly). Then
 :func:`fowt_mdo.study.campaign_report.write_report` writes ``report.md``, ``counts.csv``
 and the figures to the run folder.
+
+Folder layout (:mod:`fowt_mdo.study.campaign_cases`): the thesis physics keeps the layout
+of before the physics switch, ``<case>/sweep/``, ``<case>/nsga2/`` and
+``thesis_comparison.csv``; the best estimate goes beside it under ``best/``:
+``<case>/best/sweep/``, ``<case>/best/nsga2/`` and ``best/thesis_comparison.csv``. A run
+folder of the thesis study made before the switch (the thesis's model) therefore resumes
+with only the best estimate's tasks to run.
+
+Under both physics the sweeps' records and the NSGA-II runs use the whole system's
+stability convention (:data:`fowt_mdo.study.campaign_cases.FRONT_CONVENTION`, as before
+the switch), so the fronts and hypervolumes of the two physics are compared under one
+convention; each sweep's counts come under both conventions.
 
 The cases' names and NSGA-II design spaces are those of ``problems/*.py`` with the
 population and generations of the study, and one change
@@ -27,7 +40,7 @@ Tasks run on ``workers`` processes (default 2, the cores of the study machine), 
 first, in the study layer's forked pool (:mod:`fowt_mdo.study.workers`, where the choice of
 fork is explained). Progress of the whole study is one log line (stderr) every few
 seconds. With ``--resume`` a task whose outputs exist is not run again (a sweep with its
-``summary.json``, an NSGA-II run with a complete record).
+``summary.json``, an NSGA-II run with a complete record, a named-designs table).
 """
 
 from __future__ import annotations
@@ -46,12 +59,16 @@ from fowt_mdo.study.campaign_cases import (
     CASES,
     COMPARISON,
     COMPARISON_CSV,
+    FRONT_CONVENTION,
     NSGA2,
+    REFERENCE_PHYSICS,
     SWEEP,
     TENSION_BOUNDS_T,
     case_name,
+    split_kind,
     task_done,
     task_folder,
+    task_kind,
 )
 from fowt_mdo.study.console import clock
 from fowt_mdo.study.grid import LEVELS, N_VOLUMES, RADII
@@ -60,13 +77,16 @@ logger = logging.getLogger(__name__)
 
 #: seconds between two progress lines
 PROGRESS_EVERY = 5.0
-#: evaluations of the comparison task: 7 named designs x 2 sea states x 2 conventions
+#: evaluations of a comparison task (one physics): 7 named designs x 2 sea states x 2
+#: conventions
 COMPARISON_UNITS = 28
+#: the physics of a study unless it says otherwise: both, side by side
+PHYSICS = ("thesis", "best")
 
 
 @dataclass(frozen=True)
 class ThesisStudy:
-    """The ten-case study: which cases, NSGA-II settings, grid and processes.
+    """The ten-case study: which cases and physics, NSGA-II settings, grid and processes.
 
     Parameters
     ----------
@@ -83,6 +103,13 @@ class ThesisStudy:
     cases : tuple
         ``(class, depth, Hs)`` of each case (default
         :data:`fowt_mdo.study.campaign_cases.CASES`).
+    physics : tuple of str
+        The physics every case runs under (:data:`fowt_mdo.physics.conventions.PHYSICS`),
+        default both, ``("thesis", "best")``; one alone for a quick look or a test.
+    physics_options : dict
+        Overrides of the best estimate's choices (``Study.physics_options``, e.g.
+        ``{"wall_wave": "incident"}`` for a faster run); the thesis physics takes none (it
+        is Tracy's model, its numbers those of before the physics switch).
     """
 
     name: str = "thesis_study"
@@ -93,6 +120,8 @@ class ThesisStudy:
     radii: tuple | None = None
     n_volumes: int = N_VOLUMES
     cases: tuple = field(default=CASES)
+    physics: tuple = PHYSICS
+    physics_options: dict = field(default_factory=dict)
 
     def __post_init__(self):
         for key, low in (("pop_size", 4), ("generations", 1), ("workers", 1), ("n_volumes", 1)):
@@ -103,18 +132,27 @@ class ThesisStudy:
             object.__setattr__(self, "radii", tuple(float(r) for r in self.radii))
         object.__setattr__(self, "cases", tuple((str(k), float(d), float(h))
                                                 for k, d, h in self.cases))
+        _check_physics(self)
 
     def replace(self, **changes) -> ThesisStudy:
         """A copy with some fields changed (checked again); ``None`` values are ignored."""
         return dataclasses.replace(self, **{k: v for k, v in changes.items() if v is not None})
 
-    def case_study(self, mooring: str, depth: float, hs: float):
-        """The :class:`fowt_mdo.study.spec.Study` of one case."""
+    def case_study(self, mooring: str, depth: float, hs: float,
+                   physics: str = REFERENCE_PHYSICS):
+        """The :class:`fowt_mdo.study.spec.Study` of one case under ``physics`` (its record
+        and NSGA-II under :data:`~fowt_mdo.study.campaign_cases.FRONT_CONVENTION`)."""
         from fowt_mdo.study.spec import Study
 
         return Study(case_name(mooring, depth, hs), mooring=mooring, water_depth=depth, hs=hs,
                      line_tension_t=TENSION_BOUNDS_T[mooring], pop_size=self.pop_size,
-                     generations=self.generations, seed=self.seed)
+                     generations=self.generations, seed=self.seed, physics=physics,
+                     physics_options=self.options_of(physics),
+                     criteria={"stability_convention": FRONT_CONVENTION})
+
+    def options_of(self, physics: str) -> dict:
+        """The physics overrides of ``physics`` (none for the thesis physics)."""
+        return {} if physics == REFERENCE_PHYSICS else dict(self.physics_options)
 
     def n_sweep_designs(self, mooring: str) -> int:
         """Designs of one sweep of this study's grid."""
@@ -122,12 +160,36 @@ class ThesisStudy:
         return n_radii * self.n_volumes * LEVELS[mooring]
 
     def tasks(self) -> list:
-        """Every task ``(kind, case, units)``, largest first; units = evaluations."""
-        out = [(COMPARISON, None, COMPARISON_UNITS)]
-        for case in self.cases:
-            out.append((SWEEP, case, self.n_sweep_designs(case[0])))
-            out.append((NSGA2, case, self.pop_size * self.generations))
+        """Every task ``(kind, case, units)``, largest first; units = evaluations; the kind
+        names the physics (:func:`fowt_mdo.study.campaign_cases.task_kind`). Among tasks of
+        equal size the best estimate's, the slower, come first."""
+        out = []
+        for physics in sorted(self.physics, key=lambda p: p == REFERENCE_PHYSICS):
+            out.append((task_kind(COMPARISON, physics), None, COMPARISON_UNITS))
+            for case in self.cases:
+                out.append((task_kind(SWEEP, physics), case, self.n_sweep_designs(case[0])))
+                out.append((task_kind(NSGA2, physics), case, self.pop_size * self.generations))
         return sorted(out, key=lambda t: -t[2])
+
+
+def _check_physics(plan: ThesisStudy) -> None:
+    """``physics``: a non-empty tuple of distinct known physics; ``physics_options``: valid
+    overrides (checked by :func:`fowt_mdo.physics.conventions.resolve`)."""
+    from fowt_mdo.physics import conventions
+
+    physics = (plan.physics,) if isinstance(plan.physics, str) else tuple(plan.physics)
+    if not physics or len(set(physics)) != len(physics) or not set(physics) <= set(
+            conventions.PHYSICS):
+        raise ValueError(f"physics: must be distinct names among {', '.join(conventions.PHYSICS)},"
+                         f" got {plan.physics!r}")
+    if not isinstance(plan.physics_options, dict) or "stability_convention" in plan.physics_options:
+        raise ValueError("physics_options: must be a dict of physics choices (the stability "
+                         f"convention is the campaign's), got {plan.physics_options!r}")
+    try:
+        conventions.resolve("best", **plan.physics_options)
+    except ValueError as err:
+        raise ValueError(f"physics_options: {err}") from None
+    object.__setattr__(plan, "physics", physics)
 
 
 # ---------------------------------------------------------------------- tasks
@@ -142,10 +204,11 @@ def run_task(plan: ThesisStudy, run_dir, kind: str, case, progress=None) -> dict
     progress = progress or (lambda n: None)
     t0 = time.perf_counter()
     folder = task_folder(run_dir, kind, case)
-    if kind == COMPARISON:
-        compare_named_designs(folder)
+    base, physics = split_kind(kind)
+    if base == COMPARISON:
+        compare_named_designs(folder, physics, plan.options_of(physics))
         progress(COMPARISON_UNITS)
-    elif kind == SWEEP:
+    elif base == SWEEP:
         _clean(folder, ("record.h5", "record.h5.tmp"))
         from fowt_mdo.study.sweep import run_sweep
 
@@ -155,11 +218,11 @@ def run_task(plan: ThesisStudy, run_dir, kind: str, case, progress=None) -> dict
             progress(report.n_eval - seen[0])
             seen[0] = report.n_eval
 
-        run_sweep(plan.case_study(*case), folder, radii=plan.radii, n_volumes=plan.n_volumes,
-                  listener=batch)
+        run_sweep(plan.case_study(*case, physics), folder, radii=plan.radii,
+                  n_volumes=plan.n_volumes, listener=batch)
     else:
         _clean(folder, ("record.h5", "record.h5.tmp"))
-        run_nsga(plan.case_study(*case), folder, progress)
+        run_nsga(plan.case_study(*case, physics), folder, progress)
     return {"kind": kind, "case": case, "seconds": time.perf_counter() - t0}
 
 
@@ -168,14 +231,16 @@ def _clean(folder: Path, names) -> None:
         (folder / name).unlink(missing_ok=True)
 
 
-def compare_named_designs(folder: Path) -> None:
-    """The named thesis designs beside ours under both stability conventions, written to
-    ``folder/thesis_comparison.csv`` (:func:`fowt_mdo.study.thesis_comparison.run`)."""
+def compare_named_designs(folder: Path, physics: str = REFERENCE_PHYSICS,
+                          options: dict | None = None) -> None:
+    """The named thesis designs beside ours under ``physics`` (with ``options``, its
+    overrides) and both stability conventions, written to ``folder/thesis_comparison.csv``
+    (:func:`fowt_mdo.study.thesis_comparison.run`)."""
     from fowt_mdo.study import thesis_comparison
 
     tables = []
     for convention in ("system", "thesis"):
-        table = thesis_comparison.run(convention)
+        table = thesis_comparison.run(convention, physics=physics, **(options or {}))
         table.insert(0, "convention", convention)
         tables.append(table)
     folder.mkdir(parents=True, exist_ok=True)
@@ -251,8 +316,9 @@ def run_study(plan: ThesisStudy, run_dir, *, resume: bool = False) -> dict:
     run_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     progress = _Progress(sum(t[2] for t in todo), len(todo))
-    logger.info("thesis study: %d cases, %d task(s) to run on %d process(es)",
-                len(plan.cases), len(todo), min(plan.workers, max(1, len(todo))))
+    logger.info("thesis study: %d cases under %s physics, %d task(s) to run on %d "
+                "process(es)", len(plan.cases), " and ".join(plan.physics), len(todo),
+                min(plan.workers, max(1, len(todo))))
     timings = _run_tasks(plan, run_dir, todo, progress)
     seconds = time.perf_counter() - t0
     path = write_report(plan, run_dir, seconds=seconds, timings=timings)

@@ -4,7 +4,10 @@ Sentences that quote numbers are built from the study's own results; the explana
 the differences from the thesis (:func:`differences`) states the mechanisms, which do not
 depend on one run: different solvers, line properties, turbine and platform matrices,
 the stability convention, the unprinted pretension levels, and the thesis's misprints
-(``fowt_mdo/data/README.md``).
+(``fowt_mdo/data/README.md``). The sentences that compare with the thesis's numbers take
+the columns of one physics (``sfx``: ``""`` for the thesis physics' columns, ``"_best"``
+for the best estimate's, :func:`fowt_mdo.study.campaign_cases.suffix`), the thesis physics
+whenever it was run.
 """
 
 from __future__ import annotations
@@ -35,29 +38,63 @@ def header(plan, seconds: float) -> str:
         f"{plan.pop_size} x {plan.generations} generations, seed {plan.seed} "
         f"(`<case>/nsga2/record.h5`). Wall time of this session: {seconds:.0f} s on "
         f"{plan.workers} process(es).\n\n"
+        + _physics_text(plan) + "\n\n"
         "Counts are given under both stability conventions (`fowt_mdo/physics/hydrostatics.py`): `system` "
-        "(our default, the turbine's weight counted in the C55 of the towing and operating "
+        "(the turbine's weight counted in the C55 of the towing and operating "
         "stability constraints) and `thesis` (the platform's own C55, as Tracy evaluated "
-        "them). The thesis's counts can only be compared with ours under its own "
-        "convention.")
+        "them), from one evaluation of each design. The thesis's counts can only be compared "
+        "with ours under its own convention. The sweeps' records, their fronts and the "
+        "NSGA-II runs use the system convention under both physics.")
 
 
-def counts_notes(counts: pd.DataFrame, cases: dict, *, top: int = 3) -> str:
-    """Per case: our count against the thesis's, the dominant rejections, the levels."""
-    lines = ["Per case (ours under the thesis convention against the thesis; the most "
+def _physics_text(plan) -> str:
+    """Which physics the study ran and where their results are."""
+    names = {"thesis": "`thesis` (Tracy's model as first reproduced: 800 kN rotor with 2T/U "
+                       "damping, no drag, uniform 80-point grid, uncoupled natural frequencies, "
+                       "incident wave at the wall)",
+             "best": "`best` (the best estimate: blade-element rotor table, linearised Morison "
+                     "drag, resolved frequency grid, coupled natural frequencies, total wave at "
+                     "the wall)"}
+    ran = " and ".join(names[p] for p in plan.physics)
+    text = (f"Physics (`fowt_mdo/physics/conventions.py`): {ran}. The thesis physics' results "
+            "are in `<case>/sweep/`, `<case>/nsga2/` and `thesis_comparison.csv`, the best "
+            "estimate's under `<case>/best/` and `best/`.")
+    if plan.physics_options and "best" in plan.physics:
+        text += (" The best estimate ran with these overrides: " + ", ".join(
+            f"`{k}={v!r}`" for k, v in sorted(plan.physics_options.items())) + ".")
+    return text
+
+
+def counts_legend(physics) -> str:
+    """What the count columns mean."""
+    text = ("`thesis_*`: the thesis's own counts; `acceptable_<convention>`, "
+            "`pareto_<convention>`: ours under the thesis physics and that stability convention")
+    if "best" in physics:
+        text += ", the same with `_best`: under the best estimate"
+    if "thesis" not in physics:
+        text = text.replace("ours under the thesis physics and", "ours under")
+    return text + " (`counts.csv`, whose first 13 columns are those of before the physics switch)."
+
+
+def counts_notes(counts: pd.DataFrame, cases: dict, *, sfx: str = "", physics: str = "thesis",
+                 top: int = 3) -> str:
+    """Per case: our count against the thesis's, the dominant rejections, the levels
+    (``cases`` and the ``sfx`` columns of ``counts``: under ``physics``)."""
+    lines = [f"Per case ({physics} physics; ours under the thesis convention against the thesis; the most "
              "frequent reasons for rejecting a design under that convention; for the classes "
              "with several pretension levels, the acceptable designs per level, lowest "
              "pretension first):", ""]
-    for row, (key, data) in zip(counts.itertuples(), cases.items()):
-        ours, theirs = row.acceptable_thesis, row.thesis_acceptable
+    for row, (key, data) in zip(counts.to_dict("records"), cases.items()):
+        ours, theirs = row[f"acceptable_thesis{sfx}"], row["thesis_acceptable"]
         ratio = (f"{ours / theirs:.2g} x the thesis's" if theirs and np.isfinite(theirs)
                  else "the thesis accepts none")
         conv = data["conventions"]
         tally = reason_tally(conv["reason_thesis"].fillna("") if "reason_thesis" in conv
                              else data["sweep"].cases["reason"])
         share = ", ".join(f"{reason} ({n})" for reason, n in tally.iloc[:top].items())
-        text = (f"- **{row.case}**: {ours} acceptable ({ratio}; {row.acceptable_system} "
-                f"under the system convention); rejected mostly for: {share}.")
+        text = (f"- **{row['case']}**: {ours} acceptable ({ratio}; "
+                f"{row[f'acceptable_system{sfx}']} under the system convention); rejected "
+                f"mostly for: {share}.")
         n_levels = LEVELS[key[0]]
         if n_levels > 1:
             per = conv["acceptable_thesis"].groupby(conv.index % n_levels).sum()
@@ -90,18 +127,19 @@ _WHY = {
 }
 
 
-def large_differences(counts: pd.DataFrame, cases: dict, *, factor: float = 2.0) -> str:
+def large_differences(counts: pd.DataFrame, cases: dict, *, sfx: str = "",
+                      factor: float = 2.0) -> str:
     """One explanation per case whose count (thesis convention) is off by ``factor``."""
     lines = []
-    for row, (key, data) in zip(counts.itertuples(), cases.items()):
-        ours, theirs = int(row.acceptable_thesis), row.thesis_acceptable
+    for row, (key, data) in zip(counts.to_dict("records"), cases.items()):
+        ours, theirs = int(row[f"acceptable_thesis{sfx}"]), row["thesis_acceptable"]
         if not np.isfinite(theirs) or max(ours, theirs) <= factor * max(min(ours, theirs), 1):
             continue
         conv = data["conventions"]
         per = conv["acceptable_thesis"].groupby(conv.index % LEVELS[key[0]]).sum()
         kind = "slack60" if key[0] == "slack" and key[1] < 200.0 else key[0]
         why = _WHY["taut0" if kind == "taut" and ours == 0 else kind]
-        lines.append(f"- **{row.case}** ({ours} against {theirs:g}): " + why.format(
+        lines.append(f"- **{row['case']}** ({ours} against {theirs:g}): " + why.format(
             low=int(per.iloc[0]), ours=ours, levels=", ".join(str(int(v)) for v in per)) + ".")
     if not lines:
         return ""
@@ -114,33 +152,40 @@ def class_comparison(names) -> str:
     pics = "\n".join(f"![{n}]({n})" for n in sorted(names))
     return ("## Classes compared (the thesis's figures 9 and 10)\n\n"
             "Every acceptable design of every class (both depths), nacelle RMS acceleration "
-            "against the largest static + 3 sigma line tension, one plot per sea state and "
-            "stability convention.\n\n" + pics)
+            "against the largest static + 3 sigma line tension, one plot per sea state, "
+            "stability convention and physics (`_best`: the best estimate).\n\n" + pics)
 
 
 def hv_preamble(scales: dict, reference, plan) -> str:
     """How the hypervolumes are computed."""
     sc = ", ".join(f"{k} / {v:.4g}" for k, v in scales.items())
     return (f"Hypervolume (pymoo `HV`) of each Pareto front (non-dominated acceptable designs, "
-            f"system convention) in scaled objectives ({sc}) against the reference point "
+            f"system convention, under each physics: the columns with `_best` are the best "
+            f"estimate's) in scaled objectives ({sc}) against the reference point "
             f"{tuple(reference)}: larger is better; `hv_ratio` = NSGA-II / sweep. The NSGA-II "
             f"front is the record's final Pareto set (population {plan.pop_size} x "
             f"{plan.generations} generations, continuous radius, draft and pretension within "
             f"the bounds of `problems/*.py`, but TLP pretension from 10 t so that the design "
-            f"space contains the grid); the sweep's is over the whole grid. The two last "
-            f"columns give the share of one front's designs that the other front dominates.")
+            f"space contains the grid); the sweep's is over the whole grid "
+            f"({plan.n_volumes} volumes per radius), the same under both physics. The "
+            f"`dominated` columns give the share of one front's designs that the other front "
+            f"dominates.")
 
 
-def hv_notes(hv: pd.DataFrame, cases: dict | None = None) -> str:
-    """Which fronts NSGA-II matched or beat, and why not where it did not."""
-    beat = hv[hv.hv_ratio >= 1.0].case.tolist()
-    short = hv[hv.hv_ratio < 1.0].case.tolist()
-    empty = hv[hv.sweep_front == 0].case.tolist()
-    parts = [f"NSGA-II matches or beats the grid's hypervolume in {len(beat)} of "
-             f"{len(hv) - len(empty)} cases with a front ({', '.join(beat) or 'none'})."]
+def hv_notes(hv: pd.DataFrame, cases: dict | None = None, *, sfx: str = "",
+             physics: str = "thesis") -> str:
+    """Which fronts NSGA-II matched or beat under ``physics`` (its ``sfx`` columns of
+    ``hv``), and why not where it did not."""
+    ratio, front = hv[f"hv_ratio{sfx}"], hv[f"sweep_front{sfx}"]
+    beat = hv[ratio >= 1.0].case.tolist()
+    short = hv[ratio < 1.0].case.tolist()
+    empty = hv[front == 0].case.tolist()
+    parts = [f"**{physics.capitalize()} physics.** NSGA-II matches or beats the grid's "
+             f"hypervolume in {len(beat)} of {len(hv) - len(empty)} cases with a front "
+             f"({', '.join(beat) or 'none'})."]
     if short:
         parts.append(f"It falls short in {', '.join(short)}: with "
-                     f"{hv.nsga2_evaluations.max()} evaluations against the sweep's thousands, a "
+                     f"{hv[f'nsga2_evaluations{sfx}'].max()} evaluations against the sweep's thousands, a "
                      "small population has not converged to the ends of the front, which the "
                      "grid samples by construction (the TLP fronts have two branches, deep "
                      "slender spar-like hulls and wide shallow ones, see the radius-draft "
@@ -163,22 +208,24 @@ def hv_notes(hv: pd.DataFrame, cases: dict | None = None) -> str:
     return " ".join(parts)
 
 
-def catenary_notes(counts: pd.DataFrame, tally: pd.DataFrame | None = None) -> str:
-    """What the real catenary at 60 m changes: counts, and the reasons that move most."""
+def catenary_notes(counts: pd.DataFrame, tally: pd.DataFrame | None = None, *, sfx: str = "",
+                   physics: str = "thesis") -> str:
+    """What the real catenary at 60 m changes: counts (under ``physics``, its ``sfx``
+    columns), and the reasons that move most."""
     slack = counts[counts["class"] == "slack"]
-    rows = [f"{r.case}: {r.acceptable_thesis} acceptable under the thesis convention "
-            f"({r.acceptable_system} system; thesis {r.thesis_acceptable:g})"
-            for r in slack.itertuples()]
+    rows = [f"{r['case']}: {r[f'acceptable_thesis{sfx}']} acceptable under the thesis "
+            f"convention ({r[f'acceptable_system{sfx}']} system; thesis "
+            f"{r['thesis_acceptable']:g})" for r in slack.to_dict("records")]
     text = ("The thesis's mooring code failed for the short, highly loaded 60 m catenaries "
             "and replaced the windward line by a straight elastic member; it found 1 and 0 "
             "acceptable slack designs at 60 m. Ours solve every line as an elastic catenary "
             "with seabed contact (`fowt_mdo.physics.mooring.catenary`, the model's default line solver), so "
-            "the 60 m counts come from the same physics as the 200 m ones: "
-            + "; ".join(rows) + ".")
+            f"the 60 m counts come from the same physics as the 200 m ones ({physics} "
+            "physics): " + "; ".join(rows) + ".")
     if tally is not None and not tally.empty:
         text += " " + _catenary_shifts(tally)
     return text + (" The table counts how often each reason rejects a slack design (a design "
-                   "may fail several), 200 m beside 60 m.")
+                   f"may fail several), 200 m beside 60 m ({physics} physics).")
 
 
 def _catenary_shifts(tally: pd.DataFrame, *, top: int = 3) -> str:
@@ -198,26 +245,44 @@ def _catenary_shifts(tally: pd.DataFrame, *, top: int = 3) -> str:
             "its dynamic tension larger (the windward line breaks in the larger sea).")
 
 
-def comparison_section(comparison: pd.DataFrame) -> str:
-    """One table per named design: quantity, thesis, ours, difference."""
+def comparison_section(comparisons: dict) -> str:
+    """One table per named design: quantity, the thesis's number, ours under each physics
+    and the differences (``comparisons``: ``thesis_comparison.csv`` by physics)."""
+    sfxs = {p: ("" if p == "thesis" else f"_{p}") for p in comparisons}
     out = ["Our evaluation of each named design of `fowt_mdo/data/thesis_designs.csv` "
-           "(`fowt_mdo.study.thesis_comparison`, system convention; the acceptability rows under both "
-           "conventions). `diff %` = (ours - thesis) / thesis.", ""]
-    system = comparison[comparison.convention == "system"]
-    thesis = comparison[comparison.convention == "thesis"]
-    for design, rows in system.groupby("design", sort=False):
-        rows = rows.copy()
-        acc = rows.quantity.str.startswith("acceptable")
-        rows.loc[acc, "quantity"] = rows.loc[acc, "quantity"] + " (system)"
-        extra = thesis[(thesis.design == design) & thesis.quantity.str.startswith("acceptable")]
-        extra = extra.assign(quantity=extra.quantity + " (thesis)")
-        table = pd.concat([rows, extra])[["quantity", "thesis", "ours", "diff_pct"]]
-        table = table.rename(columns={"diff_pct": "diff %"})
-        stat = rows[~acc & ~rows.quantity.str.contains("_hs")].diff_pct.abs().median()
-        dyn = rows[~acc & rows.quantity.str.contains("_hs")].diff_pct.abs().median()
-        out += [f"### {design}", "", f"Median |diff|: {stat:.3g} % on the static quantities, "
-                f"{dyn:.3g} % on the dynamic ones.", "", markdown(table), ""]
+           "(`fowt_mdo.study.thesis_comparison`, system convention; the acceptability rows "
+           "under both conventions) under " + " and ".join(
+               f"the {p} physics (`ours{s}`)" for p, s in sfxs.items())
+           + ". `diff %` = (ours - thesis) / thesis.", ""]
+    tables = {p: _named_rows(t) for p, t in comparisons.items()}
+    first = next(iter(tables.values()))
+    for design in first.design.unique():
+        merged, medians = None, []
+        for p, rows in tables.items():
+            rows = rows[rows.design == design]
+            part = rows[["quantity", "thesis", "ours", "diff_pct"]].rename(
+                columns={"ours": f"ours{sfxs[p]}", "diff_pct": f"diff %{sfxs[p]}"})
+            merged = part if merged is None else merged.merge(
+                part.drop(columns="thesis"), on="quantity", how="left")
+            num = rows[~rows.quantity.str.startswith("acceptable")]
+            stat = num[~num.quantity.str.contains("_hs")].diff_pct.abs().median()
+            dyn = num[num.quantity.str.contains("_hs")].diff_pct.abs().median()
+            medians.append(f"{stat:.3g} % on the static quantities, {dyn:.3g} % on the "
+                           f"dynamic ones ({p} physics)")
+        out += [f"### {design}", "", "Median |diff|: " + "; ".join(medians) + ".", "",
+                markdown(merged), ""]
     return "\n".join(out)
+
+
+def _named_rows(comparison: pd.DataFrame) -> pd.DataFrame:
+    """The system convention's rows, with the acceptability rows of both conventions."""
+    system = comparison[comparison.convention == "system"].copy()
+    acc = system.quantity.str.startswith("acceptable")
+    system.loc[acc, "quantity"] = system.loc[acc, "quantity"] + " (system)"
+    thesis = comparison[(comparison.convention == "thesis")
+                        & comparison.quantity.str.startswith("acceptable")]
+    thesis = thesis.assign(quantity=thesis.quantity + " (thesis)")
+    return pd.concat([system, thesis], ignore_index=True)
 
 
 def differences() -> str:
@@ -263,7 +328,16 @@ def differences() -> str:
    example's mass balance does not close (its concrete mass is not comparable).
 7. **Grid vs continuous fronts.** A Pareto count depends on how densely the front is
    sampled; with different physics the front moves, so Pareto counts are compared only in
-   order of magnitude."""
+   order of magnitude.
+8. **Physics.** Items 1-7 compare the thesis physics, Tracy's model reproduced, with the
+   thesis. The best estimate (`physics="best"`, the model's default) changes the model
+   itself, where the thesis's simplifications are known to matter: the rotor's thrust and
+   aerodynamic damping from blade-element momentum instead of 800 kN and 2T/U, viscous
+   (Morison) drag damping the resonances the thesis left undamped, a frequency grid that
+   resolves each design's resonance peaks instead of sampling them on 80 uniform points,
+   coupled natural frequencies, and the waves the hull diffracts and radiates added to the
+   incident one at its wall in the slamming check. Its numbers are not a reproduction of the thesis; the
+   section on the two physics says how far each count and figure of merit moved."""
 
 
 def timing_section(seconds: float, timings) -> str:

@@ -37,6 +37,7 @@ from fowt_mdo.constants import (
     PITCH,
     TENSION_SIGMA,
     TONNE,
+    WIND_SPEED,
     G,
 )
 from fowt_mdo.physics import criteria
@@ -322,9 +323,21 @@ def main(argv=None) -> int:
                         help="hydrodynamics backend")
     parser.add_argument("--workers", type=int, default=1,
                         help="processes to spread the batches over (default 1)")
+    parser.add_argument("--physics", default="best", choices=("best", "thesis"),
+                        help="physics convention (default best; thesis: Tracy's model)")
+    parser.add_argument("--wind-speed", type=float, default=WIND_SPEED,
+                        help=f"hub wind speed of the rotor's operating point [m/s] "
+                             f"(default {WIND_SPEED:g})")
     args = parser.parse_args(argv)
     if args.workers < 1:
         print(f"error: --workers must be at least 1, got {args.workers}", file=sys.stderr)
+        return 2
+    try:
+        from fowt_mdo.physics import conventions, turbine
+
+        turbine.rotor_loads(conventions.resolve(args.physics)["rotor"], args.wind_speed)
+    except ValueError as exc:
+        print(f"error: --wind-speed: {exc}", file=sys.stderr)
         return 2
     console.log_to_terminal()
     log.setLevel(logging.ERROR)  # bad rows are reported below, once, as errors
@@ -342,7 +355,8 @@ def main(argv=None) -> int:
     for e in errors:
         print(f"error: {args.input}: line {lines[e.row]}: {e.field}: {e.message}",
               file=sys.stderr)
-    result = evaluate_designs(df, hydro_backend=args.backend, workers=args.workers)
+    result = evaluate_designs(df, hydro_backend=args.backend, workers=args.workers,
+                              physics=args.physics, wind_speed=args.wind_speed)
     try:
         result.to_csv(args.out, index=False)
     except OSError as exc:

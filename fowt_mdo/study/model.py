@@ -9,7 +9,8 @@ import logging
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo.constants import default_omega
+from fowt_mdo.constants import N_RESOLVED, WIND_SPEED, default_omega
+from fowt_mdo.physics import conventions
 
 logger = logging.getLogger(__name__)
 #: said once, at INFO, when numba starts compiling (a fresh install, an upgraded numba)
@@ -17,11 +18,15 @@ COMPILING = "compiling the numerical kernels (once per installation, ~30 s)..."
 
 
 def build_problem(*, mooring, num_designs=1, omega=None, hydro_backend="analytic",
-                  spectrum="pm", tp=None, reports=False, comm=None,
-                  **criteria_options) -> om.Problem:
+                  spectrum="pm", tp=None, reports=False, comm=None, physics="best",
+                  wind_speed=WIND_SPEED, grid_points=N_RESOLVED, **options) -> om.Problem:
     """An ``om.Problem`` whose model is :class:`fowt_mdo.components.group.FOWTGroup` (not set up).
 
-    ``criteria_options``: ``stability_convention``, ``pitch_sigma``, ``static_pitch_classes``.
+    ``physics``: ``"best"`` (default) or ``"thesis"`` (:mod:`fowt_mdo.physics.conventions`);
+    ``options``: its overrides (``rotor``, ``grid``, ``natural_frequencies``, ``wall_wave``,
+    ``cd_side``, ``cd_keel``, ``stability_convention``) and the other criteria options
+    (``pitch_sigma``, ``static_pitch_classes``); ``wind_speed`` [m/s] of the rotor's
+    operating point; ``grid_points`` of a resolved grid.
     ``comm``: the problem's communicator; None: :func:`fowt_mdo.optimise.mpi.model_comm`
     (``MPI.COMM_SELF`` on every rank under ``mpirun``, a serial one otherwise, so that an
     installed mpi4py does not initialise MPI in every process).
@@ -31,9 +36,12 @@ def build_problem(*, mooring, num_designs=1, omega=None, hydro_backend="analytic
 
     w = default_omega() if omega is None else np.asarray(omega, float)
     load_compiled_kernels()
+    chosen = conventions.resolve(physics, **{k: options.pop(k) for k in list(options)
+                                             if k in conventions.CHOICES})
     group = FOWTGroup(num_designs=int(num_designs), mooring=mooring, omega=w,
                       hydro_backend=hydro_backend, spectrum=spectrum,
-                      tp=None if tp is None else float(tp), **criteria_options)
+                      tp=None if tp is None else float(tp), wind_speed=float(wind_speed),
+                      grid_points=int(grid_points), **chosen, **options)
     return om.Problem(model=group, reports=reports,
                       comm=driver_mpi.model_comm() if comm is None else comm)
 

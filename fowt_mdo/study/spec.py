@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fowt_mdo.constants import MOORING_TYPES, TONNE, G
+from fowt_mdo.constants import MOORING_TYPES, TONNE, WIND_SPEED, G
 from fowt_mdo.physics import criteria
 
 #: line angle of each mooring class [deg] (angle of the fairlead-anchor chord to the surface)
@@ -84,7 +84,17 @@ class Study:
         ``"analytic"`` (default) or ``"bem"``.
     criteria : dict
         Options of the constraints: ``stability_convention``, ``pitch_sigma``,
-        ``static_pitch_classes`` (see :mod:`fowt_mdo.physics.criteria`).
+        ``static_pitch_classes`` (see :mod:`fowt_mdo.physics.criteria`); the stability
+        convention's default is the physics preset's.
+    physics : str
+        ``"best"`` (default: the best estimate) or ``"thesis"`` (Tracy's model, its numbers
+        unchanged), :mod:`fowt_mdo.physics.conventions`.
+    physics_options : dict
+        Overrides of single physics choices: ``rotor``, ``grid``, ``natural_frequencies``,
+        ``wall_wave``, ``cd_side``, ``cd_keel`` (the stability convention is a criterion).
+    wind_speed : float
+        Hub-height wind speed of the rotor's operating point [m/s] (3-25 with the
+        blade-element rotor; the thesis's rotor exists at 11 m/s only).
     batch : bool
         Evaluate each generation in one model run (``num_designs = pop_size``, the
         default: the same numbers as one design per run, with the set-up and the solves
@@ -114,6 +124,9 @@ class Study:
     hydro_backend: str = "analytic"
     criteria: dict = field(default_factory=dict)
     batch: bool = True
+    physics: str = "best"
+    physics_options: dict = field(default_factory=dict)
+    wind_speed: float = WIND_SPEED
 
     def __post_init__(self):
         _check(self)
@@ -132,6 +145,7 @@ class Study:
             if spec[key] is not None:
                 spec[key] = list(spec[key])
         spec["criteria"] = dict(self.criteria)
+        spec["physics_options"] = dict(self.physics_options)
         if "static_pitch_classes" in spec["criteria"]:
             spec["criteria"]["static_pitch_classes"] = list(
                 spec["criteria"]["static_pitch_classes"])
@@ -144,7 +158,21 @@ class Study:
         unknown = sorted(set(spec) - known)
         if unknown:
             raise ValueError(f"{unknown[0]}: unknown study field")
+        spec = dict(spec)
+        if "physics" not in spec:
+            # written before the physics switch: those runs were the thesis's model with the
+            # then-default stability convention of the whole system
+            spec["physics"] = "thesis"
+            spec["criteria"] = {"stability_convention": "system", **spec.get("criteria", {})}
         return cls(**spec)
+
+    def physics_choices(self) -> dict:
+        """Every physics choice of the study (the preset, its overrides, the criteria's
+        stability convention)."""
+        from fowt_mdo.physics import conventions
+
+        return conventions.resolve(self.physics, **self.physics_options,
+                                   stability_convention=self.criteria.get("stability_convention"))
 
     def replace(self, **changes) -> Study:
         """A copy with some fields changed (checked again); ``None`` values are ignored."""
@@ -169,10 +197,12 @@ class Study:
             options["static_pitch_classes"] = tuple(options["static_pitch_classes"])
         if "pitch_sigma" in options:
             options["pitch_sigma"] = float(options["pitch_sigma"])
+        options.update(self.physics_options)
         prob = build_problem(mooring=self.mooring, num_designs=num_designs,
                              omega=None if self.omega is None else np.asarray(self.omega),
                              hydro_backend=self.hydro_backend, spectrum=self.spectrum,
-                             tp=self.tp, **options)
+                             tp=self.tp, physics=self.physics, wind_speed=float(self.wind_speed),
+                             **options)
         model = prob.model
         model.add_design_var("radius", lower=self.radius[0], upper=self.radius[1])
         model.add_design_var("draft", lower=self.draft[0], upper=self.draft[1])
@@ -289,6 +319,7 @@ def _check_model_options(s: Study) -> None:
         w = np.asarray(s.omega, dtype=float) if _numbers(s.omega) else None
         if w is None or w.ndim != 1 or len(w) < 2 or np.any(w <= 0) or np.any(np.diff(w) <= 0):
             raise ValueError("omega: must be at least two increasing positive frequencies [rad/s]")
+    _check_physics(s)
     if not isinstance(s.criteria, dict):
         raise ValueError("criteria: must be a dict of criteria options")  # noqa: TRY004
     for key, value in s.criteria.items():
@@ -304,6 +335,29 @@ def _check_model_options(s: Study) -> None:
                 isinstance(value, str) or not set(value) <= set(MOORING_TYPES)):
             raise ValueError(f"criteria: static_pitch_classes must be a list of mooring "
                              f"classes, got {value!r}")
+
+
+def _check_physics(s: Study) -> None:
+    from fowt_mdo.physics import conventions, turbine
+
+    if s.physics not in conventions.PHYSICS:
+        raise ValueError(f"physics: must be one of {', '.join(conventions.PHYSICS)}, "
+                         f"got {s.physics!r}")
+    if not isinstance(s.physics_options, dict):
+        raise ValueError("physics_options: must be a dict of physics choices")  # noqa: TRY004
+    if "stability_convention" in s.physics_options:
+        raise ValueError("physics_options: stability_convention is a criterion "
+                         "(criteria={'stability_convention': ...})")
+    try:
+        chosen = conventions.resolve(s.physics, **s.physics_options)
+    except ValueError as err:
+        raise ValueError(f"physics_options: {err}") from None
+    _positive("wind_speed", s.wind_speed, "m/s")
+    try:
+        turbine.rotor_loads(chosen["rotor"], float(s.wind_speed))
+    except ValueError as err:
+        raise ValueError(f"wind_speed: {err}".replace("wind_speed: wind_speed: ", "wind_speed: ")) \
+            from None
 
 
 def _numbers(values) -> bool:

@@ -45,8 +45,8 @@ SUMMARY = "summary.json"
 
 
 def convention_of(study) -> str:
-    """The study's stability convention (``"system"`` unless its criteria say otherwise)."""
-    return study.criteria.get("stability_convention", "system")
+    """The study's stability convention (its criteria's, else its physics preset's)."""
+    return study.physics_choices()["stability_convention"]
 
 
 def sweep_problem(study, grid: pd.DataFrame, *, batch_size: int = BATCH_SIZE):

@@ -1,13 +1,19 @@
 """The thesis beside ours: the thesis's worked example and named designs through our model.
 
-``fowt-thesis [--full] [--out PATH]`` (also ``python -m fowt_mdo.study.thesis_comparison``)
-evaluates the designs of ``thesis_designs.csv`` (shipped in ``fowt_mdo/data``, described in
-its README.md) at both sea states with the OpenMDAO model and prints a summary of a few
-lines (:func:`summary`);
+``fowt-thesis [--physics thesis|best|both] [--full] [--out PATH]`` (also ``python -m
+fowt_mdo.study.thesis_comparison``) evaluates the designs of ``thesis_designs.csv`` (shipped
+in ``fowt_mdo/data``, described in its README.md) at both sea states with the OpenMDAO model
+and prints a summary of a few lines (:func:`summary`);
 ``--full`` prints, per quantity, the thesis's number, ours and the relative difference, and
 ``--out PATH`` writes that table as CSV (nothing is written without it). Extra rows for
 the worked example come from ``thesis_example.yaml`` (steel mass, restoring, natural
 frequencies, free surface).
+
+The physics is always named (:mod:`fowt_mdo.physics.conventions`): the comparison with the
+thesis is made with ``physics="thesis"`` (Tracy's model) unless asked otherwise, because the
+model's default is now the best estimate, whose differences from the thesis are physics
+and not reproduction errors. ``--physics best`` compares the best estimate instead,
+``--physics both`` gives both summaries and a table with a leading ``physics`` column.
 
 The worked example's draft is taken on the thesis's volume grid (29.125 m, printed 29).
 "Displacement" is compared as pi r^2 d in m^3, which is what the thesis's tables print.
@@ -106,10 +112,12 @@ def compare(ours: pd.DataFrame, ref: pd.DataFrame, example_yaml: dict) -> pd.Dat
     return pd.DataFrame(rows)
 
 
-def run(stability_convention="system") -> pd.DataFrame:
-    """Evaluate the named designs and return the comparison table."""
+def run(stability_convention="system", *, physics="thesis", **physics_options) -> pd.DataFrame:
+    """Evaluate the named designs under ``physics`` (``"thesis"``, Tracy's model, or
+    ``"best"``, with ``physics_options`` its overrides) and return the comparison table."""
     ref = reference_designs()
-    ours = evaluate_designs(design_table(ref), stability_convention=stability_convention)
+    ours = evaluate_designs(design_table(ref), physics=physics,
+                            stability_convention=stability_convention, **physics_options)
     ours["volume_m3"] = np.pi * ours.radius_m**2 * ours.draft_m
     ours["c55_platform"] = ours["c55_platform_nm_per_rad"]  # the thesis's own C55
     return compare(ours, ref, reference_example())
@@ -124,13 +132,14 @@ _HEADLINE = {"steel_mass_t": "steel mass", "c33_n_per_m": "C33",
              "nacelle_rms_acc_g_hs6": "nacelle RMS acceleration Hs 6 m"}
 
 
-def summary(table: pd.DataFrame, convention: str) -> list[str]:
+def summary(table: pd.DataFrame, convention: str, physics: str = "thesis") -> list[str]:
     """A few lines on a :func:`run` table: agreement of static and dynamic quantities,
     the worked example's headline numbers, acceptability."""
     acceptable = table["quantity"].str.startswith("acceptable")
     numbers = table[~acceptable]
     lines = [f"thesis beside ours: {table['design'].nunique()} named designs at Hs 6 and 10 m, "
-             f"{len(numbers)} quantities (stability convention {convention!r})"]
+             f"{len(numbers)} quantities ({physics} physics, stability convention "
+             f"{convention!r})"]
     static = numbers["quantity"].isin(_STATIC_QUANTITIES)
     for name, part in (("static", numbers[static]), ("dynamic", numbers[~static])):
         diff = part["diff_pct"].abs().dropna()
@@ -156,10 +165,20 @@ def main(argv=None) -> int:
     parser.add_argument("--out", metavar="PATH", help="write the full table as CSV to PATH")
     parser.add_argument("--convention", default="thesis", choices=("system", "thesis"),
                         help="stability convention for the 'acceptable' rows (default: thesis)")
+    parser.add_argument("--physics", default="thesis", choices=("thesis", "best", "both"),
+                        help="the model compared: the thesis's (default), the best estimate, "
+                        "or both (the table then starts with a 'physics' column)")
     args = parser.parse_args(argv)
     console.log_to_terminal()
-    table = run(args.convention)
-    print("\n".join(summary(table, args.convention)))
+    chosen = ("thesis", "best") if args.physics == "both" else (args.physics,)
+    tables = []
+    for physics in chosen:
+        table = run(args.convention, physics=physics)
+        print("\n".join(summary(table, args.convention, physics)))
+        tables.append(table.assign(physics=physics) if len(chosen) > 1 else table)
+    table = pd.concat(tables, ignore_index=True)
+    if len(chosen) > 1:
+        table = table[["physics"] + [c for c in table.columns if c != "physics"]]
     if args.full:
         with pd.option_context("display.width", 120, "display.max_rows", 1000):
             print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))

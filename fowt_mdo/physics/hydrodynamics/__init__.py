@@ -87,12 +87,8 @@ def batch_coefficients(radius, draft, depth, omega, *, backend="analytic", rho=R
     infeasible). The analytic backend solves all valid hulls together
     (:func:`.analytic_batch.solve_batch`); the others hull by hull.
     """
-    r = np.atleast_1d(np.asarray(radius, float))
-    d = np.atleast_1d(np.asarray(draft, float))
-    h = np.atleast_1d(np.asarray(depth, float))
-    r, d, h = (np.ravel(v) for v in np.broadcast_arrays(r, d, h))
     w = np.asarray(omega, float)
-    hulls, inverse = np.unique(np.stack([r, d, h], axis=1), axis=0, return_inverse=True)
+    hulls, inverse = _distinct_hulls(radius, draft, depth)
     m, nw = len(hulls), w.size
     a = np.full((m, nw, 6, 6), np.nan)
     b = np.full((m, nw, 6, 6), np.nan)
@@ -107,15 +103,20 @@ def batch_coefficients(radius, draft, depth, omega, *, backend="analytic", rho=R
             except ValueError:
                 continue
             a[i], b[i], x[i] = c.added_mass, c.radiation_damping, c.excitation_force
-    inverse = np.ravel(inverse)
     return a[inverse], b[inverse], x[inverse]
 
 
-def _batch_analytic(hulls, omega, out, *, rho, g, **options):
-    """Fill ``out = (A, B, X)`` for the hulls (rows radius, draft, depth) that pass
-    :func:`check_hull`, in one batched solve; the others, or all on bad options, stay NaN."""
-    from fowt_mdo.physics.hydrodynamics import analytic_batch
+def _distinct_hulls(radius, draft, depth):
+    """Distinct (radius, draft, depth) rows (m, 3) of a batch and the index (n,) of each
+    design's row."""
+    r, d, h = (np.ravel(v) for v in np.broadcast_arrays(
+        *(np.atleast_1d(np.asarray(x, float)) for x in (radius, draft, depth))))
+    hulls, inverse = np.unique(np.stack([r, d, h], axis=1), axis=0, return_inverse=True)
+    return hulls, np.ravel(inverse)
 
+
+def _valid_hulls(hulls, omega):
+    """Indices of the hulls that pass :func:`check_hull`, and the checked grid."""
     valid, w = [], None
     for i, (ri, di, hi) in enumerate(hulls):
         try:
@@ -123,6 +124,15 @@ def _batch_analytic(hulls, omega, out, *, rho, g, **options):
         except ValueError:
             continue
         valid.append(i)
+    return valid, w
+
+
+def _batch_analytic(hulls, omega, out, *, rho, g, **options):
+    """Fill ``out = (A, B, X)`` for the hulls (rows radius, draft, depth) that pass
+    :func:`check_hull`, in one batched solve; the others, or all on bad options, stay NaN."""
+    from fowt_mdo.physics.hydrodynamics import analytic_batch
+
+    valid, w = _valid_hulls(hulls, omega)
     if not valid:
         return
     good = hulls[valid]
@@ -133,3 +143,29 @@ def _batch_analytic(hulls, omega, out, *, rho, g, **options):
         return
     for array, values in zip(out, result):
         array[valid] = values
+
+
+def batch_wall_elevation(radius, draft, depth, omega, *, rho=RHO_WATER, g=G, **options):
+    """Free-surface elevation at the upwave wall for a batch of hulls (:func:`.wall.wall_elevation`).
+
+    Returns ``eta_wave`` (n, n_w) complex, total elevation per unit incident amplitude at
+    ``x = -radius, z = 0``, and ``eta_rad`` (n, n_w, 6) complex, radiated elevation there per
+    unit displacement of each dof (same conventions as :func:`batch_coefficients`). Identical
+    hulls are solved once; hulls that fail :func:`.hull.check_hull` (or all, on bad
+    options) are NaN.
+    """
+    from fowt_mdo.physics.hydrodynamics import wall
+
+    hulls, inverse = _distinct_hulls(radius, draft, depth)
+    n_w = np.asarray(omega, float).size
+    eta_wave = np.full((len(hulls), n_w), np.nan + 0j)
+    eta_rad = np.full((len(hulls), n_w, 6), np.nan + 0j)
+    valid, w = _valid_hulls(hulls, omega)
+    if valid:
+        good = hulls[valid]
+        try:
+            eta_wave[valid], eta_rad[valid] = wall.wall_elevation(
+                good[:, 0], good[:, 1], good[:, 2], w, rho=rho, g=g, **options)
+        except ValueError:
+            pass
+    return eta_wave[inverse], eta_rad[inverse]
