@@ -1,5 +1,7 @@
 """Dynamics block: equations of motion, RAOs, natural frequencies and RMS responses."""
 
+import logging
+
 import numpy as np
 import openmdao.api as om
 
@@ -12,6 +14,7 @@ from fowt_mdo.physics.batching import repeated_rows
 _DESIGN_INPUTS = ("platform_mass_matrix", "added_mass", "damping", "excitation_re",
                   "excitation_im", "c_hydro", "stiffness", "tension_sensitivity", "radius",
                   "water_depth")
+logger = logging.getLogger(__name__)
 _WALL_INPUTS = ("wall_wave_re", "wall_wave_im", "wall_rad_re", "wall_rad_im")
 _THESIS = conventions.PRESETS["thesis"]
 
@@ -126,6 +129,9 @@ class DynamicsComp(om.ExplicitComponent):
         outputs["rao_re"], outputs["rao_im"] = xi.real, xi.imag
         outputs["singular"] = singular[inverse].astype(float)
         outputs["drag_failed"] = failed[inverse].astype(float)
+        if failed.any():
+            logger.warning("drag linearisation not converged in %d of %d rows (flagged: "
+                           "dynamics)", int(failed[inverse].sum()), len(inverse))
 
     def _head_sea(self, inputs, u, mass, stiff, damp, exc, wn, common):
         """The best-estimate path: RAOs on the common grid and on each row's grid (6 dofs,

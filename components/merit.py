@@ -10,7 +10,7 @@ from fowt_mdo.physics.hydrostatics import CONVENTIONS
 _FLAG_INPUTS = {  # flag name -> input carrying it
     "mooring_zero_offset": "mooring_zero_failed", "static_equilibrium": "no_equilibrium",
     "mooring_offset": "mooring_offset_failed", "hydrodynamics": "hydro_failed",
-    "dynamics": "singular", "drag_linearisation": "drag_failed",
+    "dynamics": "singular",
 }
 
 
@@ -47,6 +47,8 @@ class MeritComp(om.ExplicitComponent):
         self.add_input("tension_rms", shape=(n, 2), units="N", desc="RMS line tensions")
         for inp in _FLAG_INPUTS.values():
             self.add_input(inp, shape=n, units=None, desc="failure flag of an upstream block")
+        self.add_input("drag_failed", shape=n, units=None,
+                       desc="1 where the drag linearisation did not converge (dynamics flag)")
         self.add_output("nacelle_rms_acc", shape=n, units="m/s**2",
                         desc="objective 1: RMS nacelle acceleration")
         self.add_output("displacement", shape=n, units="kg", desc="objective 2: displaced mass")
@@ -76,6 +78,9 @@ class MeritComp(om.ExplicitComponent):
             tension=inputs["line_tension"], hs=inputs["hs"])
         for col, name in enumerate(criteria.FLAG_NAMES[1:], start=1):
             flags[:, col] = inputs[_FLAG_INPUTS[name]] > 0.5
+        # the drag linearisation's failure shares the dynamics flag (the constraints, and so
+        # the records and checkpoints of runs before the drag existed, keep their shape)
+        flags[inputs["drag_failed"] > 0.5, criteria.FLAG_NAMES.index("dynamics")] = 1.0
         acc, disp, tmax = criteria.figures_of_merit(
             nacelle_acc_rms=inputs["nacelle_rms_acc_in"],
             displacement_mass=inputs["displacement_mass"],

@@ -71,7 +71,7 @@ class RunLock:
 
 
 def check_same_problem(path, name: str, specification: dict, *,
-                       ignore=RESUMABLE_CHANGES) -> dict:
+                       ignore=RESUMABLE_CHANGES, normalise=None) -> dict:
     """Metadata of the record at ``path`` if it can continue problem ``name``.
 
     Parameters
@@ -84,6 +84,9 @@ def check_same_problem(path, name: str, specification: dict, *,
         Its specification (``Study.to_dict()``).
     ignore : sequence of str
         Specification fields that may differ (default: ``generations``).
+    normalise : callable, optional
+        Maps the record's specification to the current form (fields added since it was
+        written, with the values its run had) before the comparison.
 
     Returns
     -------
@@ -100,6 +103,8 @@ def check_same_problem(path, name: str, specification: dict, *,
         raise RecordError(f"record {path} belongs to problem '{meta['problem']}', "
                           f"not '{name}'")
     old = meta["specification"]
+    if normalise is not None:
+        old = normalise(old)
     changed = sorted(k for k in set(old) | set(specification)
                      if k not in ignore and _jsonish(old.get(k))
                      != _jsonish(specification.get(k)))

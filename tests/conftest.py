@@ -58,6 +58,8 @@ TEST_KIND = {
     ("test_resume", "test_toy_sigkill_in_the_middle_of_a_write"): "end_to_end",
     ("test_resume", "test_real_run_killed_after_generation_1_resumes_to_the_same_pareto_set"):
         "end_to_end",
+    ("test_resume", "test_record_written_before_the_physics_switch_resumes_as_the_thesis_physics"):
+        "end_to_end",
     **{("test_study_checks", name): "integration" for name in (
         "test_every_field_of_a_study_has_a_bad_case", "test_each_bad_field_is_one_line_naming_it",
         "test_a_study_round_trips_through_its_specification",

@@ -1,5 +1,7 @@
 """Interrupted-then-resumed runs end exactly where uninterrupted runs of the same seed end."""
 
+import contextlib
+import io
 import os
 import signal
 import subprocess
@@ -168,3 +170,48 @@ def test_real_run_killed_after_generation_1_resumes_to_the_same_pareto_set(tmp_p
     # what was recorded before the kill was kept, not evaluated again
     before = killed.cases.index
     pd.testing.assert_series_equal(resumed.cases.loc[before, "time"], killed.cases["time"])
+
+
+OLD_SCRIPT = '''import numpy as np
+from fowt_mdo.cli import run
+from fowt_mdo.study import Study
+study = Study("old_slack", mooring="slack", water_depth=200.0, hs=6.0, radius=(9.0, 10.5),
+              draft=(36.0, 43.0), line_tension_t=(40.0, 60.0), pop_size=8, generations={gens},
+              seed=7, omega=np.linspace(0.1, 3.5, 30){extra})
+if __name__ == "__main__":
+    run(study)
+'''
+
+
+def test_record_written_before_the_physics_switch_resumes_as_the_thesis_physics(tmp_path, capsys):
+    """A record whose specification has no physics fields (written before the switch) is the
+    thesis's model with the system's stability convention: a script saying so resumes it
+    to the uninterrupted run's cases; the unchanged script (now the best estimate) is refused
+    in one line naming the fields."""
+    import json
+
+    import h5py
+
+    thesis = ', physics="thesis", criteria={"stability_convention": "system"}'
+    scripts = {}
+    for key, gens, extra in (("short", 2, thesis), ("long", 3, thesis), ("old", 3, "")):
+        scripts[key] = tmp_path / f"{key}.py"
+        scripts[key].write_text(OLD_SCRIPT.format(gens=gens, extra=extra))
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert cli.main([str(scripts["long"]), "--run-dir", str(tmp_path / "ref")]) == 0
+        assert cli.main([str(scripts["short"]), "--run-dir", str(tmp_path / "run")]) == 0
+    record = tmp_path / "run" / "record.h5"
+    with h5py.File(record, "r+") as f:   # as the release before the switch wrote it
+        spec = json.loads(f.attrs["specification"])
+        for key in ("physics", "physics_options", "wind_speed"):
+            del spec[key]
+        spec["criteria"] = {}
+        f.attrs["specification"] = json.dumps(spec)
+    capsys.readouterr()
+    assert cli.main([str(scripts["old"]), "--run-dir", str(tmp_path / "run"), "--resume"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "differs in: criteria, physics" in err[0], err
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert cli.main([str(scripts["long"]), "--run-dir", str(tmp_path / "run"),
+                         "--resume"]) == 0
+    _assert_same_run(read_run(record), read_run(tmp_path / "ref" / "record.h5"))

@@ -30,7 +30,7 @@ CONSTRAINT_NAMES = (
     "concrete_mass", "ballast_height", "volume_min", "volume_max", "solved",
 )
 FLAG_NAMES = ("invalid_input", "mooring_zero_offset", "static_equilibrium", "mooring_offset",
-              "hydrodynamics", "dynamics", "drag_linearisation")
+              "hydrodynamics", "dynamics")
 
 _MESSAGES = {
     "towing_stability": "towing C55 below 7.0e7 N m/rad",
@@ -52,8 +52,7 @@ _MESSAGES = {
     "static_equilibrium": "no static equilibrium under thrust",
     "mooring_offset": "mooring failed at the static offset",
     "hydrodynamics": "hydrodynamic coefficients not finite",
-    "dynamics": "equations of motion singular",
-    "drag_linearisation": "drag linearisation did not converge",
+    "dynamics": "equations of motion singular or drag linearisation not converged",
 }
 
 

@@ -81,7 +81,7 @@ def _plan(study, resume: bool, prob, recorder, record: Path, trusted: bool = Fal
     """Check the record against the run; return True when generations remain to run."""
     from fowt_mdo.recorders import RecordError, check_same_problem, load_checkpoint
     from fowt_mdo.recorders.resume import remove_stale_temp
-    from fowt_mdo.study.spec import NOT_IDENTIFYING
+    from fowt_mdo.study.spec import NOT_IDENTIFYING, current_specification
 
     remove_stale_temp(record)
     if not record.exists():
@@ -90,7 +90,8 @@ def _plan(study, resume: bool, prob, recorder, record: Path, trusted: bool = Fal
         raise UsageError(f"{record} already holds a run; continue it with --resume, or "
                          "choose another --run-dir")
     try:
-        meta = check_same_problem(record, study.name, study.to_dict(), ignore=NOT_IDENTIFYING)
+        meta = check_same_problem(record, study.name, study.to_dict(), ignore=NOT_IDENTIFYING,
+                                  normalise=current_specification)
         checkpoint = load_checkpoint(record)
     except RecordError as err:
         raise UsageError(str(err)) from None

@@ -249,6 +249,16 @@ class Study:
                 FLAGS: [f"flag_{c}" for c in criteria.FLAG_NAMES]}
 
 
+def current_specification(spec: dict) -> dict:
+    """A recorded specification in the current form (:meth:`Study.from_dict` fills the fields
+    added since, e.g. a record from before the physics switch is the thesis's physics with
+    the system's stability convention); as it is where it is no valid study."""
+    try:
+        return Study.from_dict(spec).to_dict()
+    except (TypeError, ValueError):
+        return spec
+
+
 def classify(values: dict):
     """Acceptability and reason of recorded designs (the recorder's ``classify`` hook).
 
