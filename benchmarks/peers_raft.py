@@ -89,13 +89,16 @@ def _tower(ri):
 
 
 def _rna(ri):
-    """mRNA, inertias and CG offset of rotor + nacelle from fowt_mdo's turbine data file."""
+    """mRNA, inertias and CG offset of rotor + nacelle from fowt_mdo's turbine data file; the
+    drivetrain inertia of RAFT's gyroscopic term is the rotor's polar inertia (the template's
+    3.19e8 kg m^2 is 8.2 times the NREL 5 MW rotor's and inflated RAFT's pitch RMS by up to
+    39 %, results_peers.md; the generator adds ~5e4 kg m^2 at the shaft's speed)."""
     rot, nac = ri["turbine_data"]["rotor"], ri["turbine_data"]["nacelle"]
     m = rot["mass_kg"] + nac["mass_kg"]
     x_cg = (rot["mass_kg"] * rot["overhang_m"] + nac["mass_kg"] * nac["cm_downwind_of_yaw_axis_m"]) / m
     return {"mRNA": m, "IxRNA": rot["polar_inertia_kg_m2"], "IrRNA": rot["polar_inertia_kg_m2"] / 2.0,
             "xCG_RNA": x_cg, "hHub": rot["hub_height_m"], "Zhub": rot["hub_height_m"],
-            "overhang": rot["overhang_m"]}
+            "overhang": rot["overhang_m"], "I_drivetrain": rot["polar_inertia_kg_m2"]}
 
 
 def _mooring(ri):
