@@ -13,7 +13,8 @@ a TLP at 60 m), one sea state (``--hs``, default 10 m), two physics:
 How (the two codes cannot share a venv, WISDEM pins MoorPy 1.2): this script runs in the
 product venv, evaluates the designs and writes every RAFT-input quantity as fowt_mdo
 computes it (``peers_fowt.py``), then runs ``peers_raft.py`` in the RAFT venv
-(``--raft-python``, default ``/work/venv_bench/bin/python``), which builds each RAFT input from
+(``--raft-python``, default ``$RAFT_PYTHON`` or ``../venv_bench/bin/python`` beside the
+repository), which builds each RAFT input from
 that JSON and runs RAFT, and finally writes the tables and the one-input attribution checks
 (:data:`peers_report.CHECKS`: RAFT run again with one input changed) as markdown
 (``--md``, default ``benchmarks/results_peers.md``). Timings: fowt_mdo's ``evaluate_designs``
@@ -30,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import os
 import shutil
 import subprocess
 import sys
@@ -43,7 +45,8 @@ import peers_fowt  # noqa: E402
 import peers_report  # noqa: E402
 
 LOG = logging.getLogger("bench_peers")
-RAFT_PYTHON = "/work/venv_bench/bin/python"
+RAFT_PYTHON = os.environ.get("RAFT_PYTHON", str(Path(__file__).resolve().parents[2]
+                                                 / "venv_bench" / "bin" / "python"))
 
 
 def main_specs(n_designs, hydro):

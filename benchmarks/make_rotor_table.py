@@ -2,9 +2,9 @@
 
 Run in the benchmark venv, never in the product's (WISDEM pins an old MoorPy)::
 
-    python3 -m venv /work/venv_bench
-    /work/venv_bench/bin/pip install openraft==2.0.4      # pulls wisdem (CCBlade)
-    /work/venv_bench/bin/python benchmarks/make_rotor_table.py
+    python3 -m venv ../venv_bench                        # beside the repository
+    ../venv_bench/bin/pip install openraft==2.0.4         # pulls wisdem (CCBlade)
+    ../venv_bench/bin/python benchmarks/make_rotor_table.py
 
 What it does, in one run (a few seconds):
 

@@ -1,8 +1,8 @@
 """RAFT half of the peer benchmark: build RAFT inputs from fowt_mdo designs and run them.
 
-Runs in the RAFT venv (``/work/venv_bench``, ``pip install openraft==2.0.4``), which cannot
-import fowt_mdo: everything about a design comes from the JSON that ``peers_fowt.py`` wrote
-in the product venv. The RAFT input of a design (:func:`build_design`):
+Runs in the RAFT venv (``../venv_bench`` beside the repository, ``pip install
+openraft==2.0.4``), which cannot import fowt_mdo: everything about a design comes from the
+JSON that ``peers_fowt.py`` wrote in the product venv. The RAFT input of a design (:func:`build_design`):
 
 - hull: one rigid circular member from the keel (``-draft``) to the freeboard, diameter
   ``2 r``, fowt_mdo's shell thickness with end caps of the same plate, ballast filled
