@@ -94,8 +94,8 @@ class DynamicsComp(om.ExplicitComponent):
         """RAOs and natural frequencies once per distinct row (rows differing only in the
         wave height share them in the thesis's model), spectra and RMS values per row."""
         w = self.options["omega"]
-        keys = _DESIGN_INPUTS + (("draft",) if not self._thesis_model(inputs) else ())
-        keys += ("hs",) if not self._thesis_model(inputs) else ()
+        thesis = self._thesis_model(inputs)
+        keys = _DESIGN_INPUTS + (() if thesis else ("draft", "hs"))
         keys += _WALL_INPUTS if self.options["wall_wave"] == "total" else ()
         first, inverse = repeated_rows(*(inputs[k] for k in keys))
         u = {k: inputs[k][first] for k in keys}
@@ -106,7 +106,7 @@ class DynamicsComp(om.ExplicitComponent):
         wn = dynamics.natural_frequencies(w, mass=mass, added_mass=u["added_mass"], stiffness=stiff)
         common = dict(hub_height=inputs["hub_height"][0], radius=u["radius"],
                       tension_sensitivity=u["tension_sensitivity"])
-        if self._thesis_model(inputs):
+        if thesis:
             xi, singular = dynamics.raos(w, mass=mass, added_mass=u["added_mass"], damping=damp,
                                          stiffness=stiff, excitation=exc)
             k = waves.wavenumber(w[None, :], u["water_depth"][:, None])

@@ -186,7 +186,7 @@ def iterate_drag(rows: _Rows, start, *, steps=None, tol=DRAG_TOL, max_iter=DRAG_
     active = np.arange(n)
     count = steps if steps is not None else max_iter
     for it in range(count):
-        sub = rows.take(active)
+        sub = rows if active.size == n else rows.take(active)
         g = sub.sigmas(sub.response(x[active])[0]) - x[active]
         if steps is None:
             scale = np.maximum(np.abs(x[active]).max(axis=1), 1e-30)

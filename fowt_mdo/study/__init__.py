@@ -1,6 +1,7 @@
 """The application layer: the problem specification and what is run from it.
 
-The :class:`Study` of a problem script (:mod:`.spec`) and the model builder (:mod:`.model`);
+The :class:`Study` of a problem script (:mod:`.spec`, its checks :mod:`.spec_checks`) and
+the model builder (:mod:`.model`);
 what ``run_problem`` runs in a run folder (:mod:`.run`): NSGA-II, the thesis's grid
 (:mod:`.grid`, :mod:`.sweep`) or the ten-case thesis campaign (:mod:`.campaign`, its cases
 :mod:`.campaign_cases`, its report :mod:`.campaign_report`, :mod:`.campaign_notes` and
