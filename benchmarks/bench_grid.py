@@ -57,6 +57,21 @@ def compare(model: pd.DataFrame, ref: pd.DataFrame) -> dict:
     return out
 
 
+def _cached_reference(path, rows, ref_points):
+    """The reference's rows from ``path`` when it holds the same designs on the same grid
+    (a cache that lets model variants be compared with one expensive reference run)."""
+    if not path or not Path(path).exists():
+        return None
+    ref = pd.read_csv(path)
+    same = (len(ref) == len(rows) and (ref.pop("ref_points") == ref_points).all()
+            and all(np.allclose(ref[c].to_numpy(float), rows[c].to_numpy(float), rtol=1e-12, atol=0)
+                    for c in ("radius_m", "draft_m", "line_tension_t", "hs_m")))
+    if not same:
+        raise SystemExit(f"{path}: not the reference of these designs and grid")
+    LOG.info("reference read from %s", path)
+    return ref
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--designs", type=int, default=200, help="designs per class")
@@ -68,6 +83,9 @@ def main(argv=None):
     parser.add_argument("--opt", action="append", default=[], type=option_pair,
                         help="another physics option, key=value")
     parser.add_argument("--json", default=None)
+    parser.add_argument("--ref-cache", default=None,
+                        help="CSV of the reference's rows: read if it exists (same designs, "
+                             "seed and reference grid), else written after the reference run")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     rows = pd.concat([random_designs(k, args.designs, seed=args.seed)
@@ -80,7 +98,12 @@ def main(argv=None):
     t_model = time.perf_counter() - t
     ref_opts = dict(opts, grid="uniform", omega=np.linspace(*REF_BAND, args.ref_points))
     t = time.perf_counter()
-    ref = evaluate_designs(rows, workers=args.workers, batch_size=REF_BATCH, **ref_opts)
+    ref = _cached_reference(args.ref_cache, rows, args.ref_points)
+    if ref is None:
+        ref = evaluate_designs(rows, workers=args.workers, batch_size=REF_BATCH, **ref_opts)
+        if args.ref_cache:
+            ref.assign(ref_points=args.ref_points).to_csv(args.ref_cache, index=False,
+                                                          float_format="%.17g")
     t_ref = time.perf_counter() - t
     res = compare(model, ref)
     res.update(options={k: v for k, v in opts.items()}, ref_points=args.ref_points,

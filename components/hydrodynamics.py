@@ -16,6 +16,9 @@ class HydrodynamicsComp(om.ExplicitComponent):
                              desc="'analytic' (matched eigenfunctions) or 'bem' (Capytaine)")
         self.options.declare("wall", default=False, types=bool,
                              desc="also the wave elevation at the upwave wall (analytic)")
+        self.options.declare("wall_nodes", default="band", values=("band", "every"),
+                             desc="frequencies the wall solver solves: 'band' (29 nodes, the "
+                                  "rest interpolated; wall.band_nodes) or 'every' grid frequency")
 
     def setup(self):
         n, nw = self.options["num_designs"], len(self.options["omega"])
@@ -49,7 +52,9 @@ class HydrodynamicsComp(om.ExplicitComponent):
             from fowt_mdo.physics.hydrodynamics import batch_wall_elevation
 
             eta, rad = batch_wall_elevation(inputs["radius"], inputs["draft"],
-                                            inputs["water_depth"], self.options["omega"])
+                                            inputs["water_depth"], self.options["omega"],
+                                            n_nodes=None if self.options["wall_nodes"] == "every"
+                                            else "band")
             bad |= ~(np.isfinite(eta).all(1) & np.isfinite(rad).reshape(len(rad), -1).all(1))
             eta[bad], rad[bad] = 0.0, 0.0
             outputs["wall_wave_re"], outputs["wall_wave_im"] = eta.real, eta.imag

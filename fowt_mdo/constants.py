@@ -75,9 +75,18 @@ N_OMEGA = 80
 
 
 #: points of each design's resolved frequency grid in the best-estimate physics
-#: (:mod:`fowt_mdo.physics.spectral_grid`; half uniform on the base grid's band, half at the
-#: three coupled resonances): within 1 % of an 8000-point reference, benchmarks/bench_grid.py
-N_RESOLVED = 160
+#: (:mod:`fowt_mdo.physics.spectral_grid`; 40 % uniform on the base grid's band, the rest at
+#: the three coupled resonances): every RMS value of 1200 random rows within 5e-4 of an
+#: 8000-point reference (160 points: the same to 1e-5; 96: 5e-4), benchmarks/results_grid.md
+N_RESOLVED = 120
+#: the base grid of the resolved physics, the frequencies the coefficients are solved at
+#: before they are interpolated onto each design's resolved grid: (upper end [rad/s], step)
+#: of each band from OMEGA_MIN. Steps of 0.05 rad/s to 2 rad/s, where the coefficients
+#: turn with the transition from deep to finite depth (k h ~ 1 near 0.2 rad/s in 200 m)
+#: and with k a, 0.1 above, where they are smooth or the spectra carry ~1e-3 of the
+#: variance: 60 points give the 80-point grid's RMS values to 1e-5 (49 points: pitch 3e-3),
+#: benchmarks/results_grid.md
+RESOLVED_BASE_STEPS = ((2.0, 0.05), (OMEGA_MAX, 0.1))
 
 #: Morison drag coefficients of the hull in the best-estimate physics: side (transverse
 #: flow past the cylinder) and keel (axial flow on the flat end disc). The values of the
@@ -91,6 +100,15 @@ DRAG_CD_KEEL = 0.6
 def default_omega(n: int = N_OMEGA, lo: float = OMEGA_MIN, hi: float = OMEGA_MAX) -> np.ndarray:
     """Return the default frequency grid [rad/s] (uniform, ``n`` points)."""
     return np.linspace(lo, hi, n)
+
+
+def resolved_base_omega() -> np.ndarray:
+    """The base grid of the resolved physics [rad/s] (:data:`RESOLVED_BASE_STEPS`, 60 points)."""
+    parts, lo = [], OMEGA_MIN
+    for hi, step in RESOLVED_BASE_STEPS:
+        parts.append(np.linspace(lo, hi, int(round((hi - lo) / step)) + 1)[:-1])
+        lo = hi
+    return np.append(np.concatenate(parts), OMEGA_MAX)
 
 
 #: degrees of freedom, in the order of every 6-vector and 6x6 matrix

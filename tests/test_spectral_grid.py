@@ -13,7 +13,7 @@
 import numpy as np
 import pytest
 
-from fowt_mdo.constants import default_omega
+from fowt_mdo.constants import N_RESOLVED, default_omega, resolved_base_omega
 from fowt_mdo.physics import spectral_grid, waves
 from fowt_mdo.physics.hydrodynamics import batch_coefficients
 
@@ -88,15 +88,49 @@ def test_spline_reproduces_cubics_and_removes_a_phase():
 
 
 @pytest.mark.parametrize("hull", [(10.0, 29.125, 200.0), (22.0, 3.97, 200.0), (12.5, 29.23, 60.0)])
-def test_interpolated_coefficients_match_those_solved_at_the_nodes(hull):
-    base = default_omega()
+@pytest.mark.parametrize("base_grid", ["uniform 80", "resolved base 60"])
+def test_interpolated_coefficients_match_those_solved_at_the_nodes(hull, base_grid):
+    """Coefficients spline-interpolated from the base grid onto a resolved grid against those
+    solved at its nodes, as fractions of each coefficient's band maximum: within 2e-3 below
+    2 rad/s from either grid, and above 2 rad/s within 2e-3 from the uniform 80 points and
+    1e-2 from the model's 60-point base (0.1 rad/s steps there, where a wide shallow hull's
+    exciting force turns with k a; what that does to the RMS values, at most 5e-4 with the
+    spectra of Hs 6 and 10 m, is measured by benchmarks/bench_grid.py)."""
+    base = default_omega() if base_grid == "uniform 80" else resolved_base_omega()
     a, b, x = batch_coefficients(*([v] for v in hull), base)
-    nodes = spectral_grid.resolved_grid(160, LO, HI, np.array([[0.12, 0.6, 1.1]]),
+    nodes = spectral_grid.resolved_grid(N_RESOLVED, LO, HI, np.array([[0.12, 0.6, 1.1]]),
                                         np.array([[0.003, 0.002, 0.01]]))[0]
     a_n, b_n, x_n = batch_coefficients(*([v] for v in hull), nodes[0])
+    low, high = nodes[0] < 2.0, nodes[0] >= 2.0
+    worst = {"low": 0.0, "high": 0.0}
     for exact, coarse in ((a_n, a), (b_n, b), (x_n, x)):
         got = spectral_grid.interpolate_rows(base, coarse, nodes)
         scale = np.abs(exact).reshape(exact.shape[0], exact.shape[1], -1).max(axis=1)
-        err = np.abs(got - exact).reshape(scale.shape[0], nodes.shape[1], -1).max(axis=1)
         mask = scale > 1e-6 * scale.max()
-        assert np.all(err[mask] <= 2e-3 * scale[mask])   # measured at most 7.5e-4
+        for band, sel in (("low", low), ("high", high)):
+            err = np.abs(got - exact)[:, sel].reshape(scale.shape[0], int(sel.sum()), -1).max(axis=1)
+            worst[band] = max(worst[band], float(np.max(err[mask] / scale[mask])))
+    print(f"{hull} from {base_grid}: below 2 rad/s {worst['low']:.1e}, above {worst['high']:.1e}")
+    assert worst["low"] <= 2e-3
+    assert worst["high"] <= (2e-3 if base_grid == "uniform 80" else 1e-2)
+
+
+@pytest.mark.parametrize("grid", ["uniform", "non-uniform"])
+def test_row_spline_equals_scipy_cubic_spline(grid):
+    """RowSpline's compiled not-a-knot coefficients (the slopes' factored tridiagonal
+    system) against ``scipy.interpolate.CubicSpline`` on real and complex rows, on the
+    uniform base grid and a graded one, at nodes inside and beyond the grid's ends: within
+    1e-12 of each row's largest value."""
+    from scipy.interpolate import CubicSpline
+
+    rng = np.random.default_rng(8)
+    base = default_omega() if grid == "uniform" else np.cumsum(rng.uniform(0.02, 0.2, 40))
+    values = rng.normal(size=(5, base.size, 3)) + 1j * rng.normal(size=(5, base.size, 3))
+    nodes = np.sort(rng.uniform(base[0] - 0.05, base[-1] + 0.05, (5, 37)), axis=1)
+    for v in (values.real, values):
+        got = spectral_grid.RowSpline(base, v).at(nodes)
+        for r in range(5):
+            ref = CubicSpline(base, v[r], axis=0)(nodes[r])
+            assert np.max(np.abs(got[r] - ref)) <= 1e-12 * np.abs(v[r]).max()
+    with pytest.raises(ValueError, match="ascending"):
+        spectral_grid.RowSpline(base[::-1].copy(), values.real)

@@ -170,3 +170,24 @@ def test_frequency_interpolation_option():
     assert np.max(np.abs(fast_w - full_w)) > 0.0
     scale = np.abs(full_r).max(axis=1, keepdims=True) + 1e-12
     assert np.max(np.abs(fast_r - full_r) / scale) < 0.04
+
+
+def test_band_nodes_the_model_uses():
+    """n_nodes="band" (29 nodes, what the model solves): within 1e-2 of the incident
+    amplitude and 1e-2 of each radiated mode's maximum of solving all 80 frequencies (150
+    random hulls: 6.4e-3 and 5.7e-3, wall.py), on five hulls across the design space, and
+    strictly fewer solves; the nodes span the band with the documented spacing."""
+    omega = np.linspace(0.05, 4.0, 80)
+    nodes = wall.band_nodes(0.05, 4.0)
+    assert nodes.size == 29 and nodes[0] == 0.05 and nodes[-1] == 4.0
+    steps = np.diff(nodes)
+    fine = (nodes[:-1] >= 0.25) & (nodes[1:] <= 1.75)
+    assert steps.max() <= 0.5 + 1e-12 and np.all(steps[fine] <= 0.075 + 1e-12)
+    r, d, h = [24.6, 25.0, 4.0, 10.0, 22.0], [37.9, 3.0, 3.0, 29.125, 4.0], [200.0, 60.0, 200.0, 200.0, 200.0]
+    full_w, full_r = wall.wall_elevation(r, d, h, omega)
+    band_w, band_r = wall.wall_elevation(r, d, h, omega, n_nodes="band")
+    assert 0.0 < np.max(np.abs(band_w - full_w)) < 1e-2
+    scale = np.abs(full_r).max(axis=1, keepdims=True) + 1e-12
+    assert np.max(np.abs(band_r - full_r) / scale) < 1e-2
+    with pytest.raises(ValueError, match="n_nodes"):
+        wall.wall_elevation(r, d, h, omega, n_nodes="coarse")

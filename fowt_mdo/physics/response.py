@@ -6,7 +6,7 @@ or mooring stiffness couples the two groups, and the wave excites only the first
 equations of motion are the 3 x 3 system of those three modes (:func:`solve3`, Cramer's rule
 on every frequency at once). Per design and sea state (:func:`head_sea_response`):
 
-1. coupled natural frequencies (:func:`coupled_frequencies`): the eigenvalues of
+1. coupled natural frequencies (:mod:`.modes`): the eigenvalues of
    ``C v = w^2 (M + A(w)) v``, each mode with the added mass at its own frequency;
 2. a first linearisation of the hull's viscous drag (:mod:`.drag`) on the uniform base grid
    (a fixed number of steps, so that it is a smooth function of the design), which gives
@@ -26,7 +26,7 @@ import numba
 import numpy as np
 
 from fowt_mdo.constants import HEAVE, PITCH, SURGE
-from fowt_mdo.physics import drag, spectral_grid, waves
+from fowt_mdo.physics import drag, modes, spectral_grid, waves
 
 logger = logging.getLogger(__name__)
 
@@ -41,9 +41,6 @@ PRELIMINARY_STEPS = 4
 #: Anderson mixing: history length and damping of the plain step
 ANDERSON_DEPTH = 3
 ANDERSON_BETA = 0.5
-#: fixed-point iterations of the coupled natural frequencies
-MODE_ITER = 50
-MODE_TOL = 1e-10
 
 
 def block(matrix):
@@ -53,31 +50,77 @@ def block(matrix):
 
 
 @numba.njit(cache=True, nogil=True)
+def _solve3_one(z, y0, y1, y2):
+    """``z x = y`` of one complex 3 x 3 system by Cramer's rule; ``ok`` False where ``z`` is
+    singular or the solution not finite (then x = 0)."""
+    c0 = z[1, 1] * z[2, 2] - z[1, 2] * z[2, 1]
+    c1 = z[1, 2] * z[2, 0] - z[1, 0] * z[2, 2]
+    c2 = z[1, 0] * z[2, 1] - z[1, 1] * z[2, 0]
+    det = z[0, 0] * c0 + z[0, 1] * c1 + z[0, 2] * c2
+    zero = 0.0 + 0.0j
+    if det == 0:
+        return zero, zero, zero, False
+    x0 = (c0 * y0 + (z[0, 2] * z[2, 1] - z[0, 1] * z[2, 2]) * y1
+          + (z[0, 1] * z[1, 2] - z[0, 2] * z[1, 1]) * y2) / det
+    x1 = (c1 * y0 + (z[0, 0] * z[2, 2] - z[0, 2] * z[2, 0]) * y1
+          + (z[0, 2] * z[1, 0] - z[0, 0] * z[1, 2]) * y2) / det
+    x2 = (c2 * y0 + (z[0, 1] * z[2, 0] - z[0, 0] * z[2, 1]) * y1
+          + (z[0, 0] * z[1, 1] - z[0, 1] * z[1, 0]) * y2) / det
+    ok = (np.isfinite(x0.real) and np.isfinite(x0.imag) and np.isfinite(x1.real)
+          and np.isfinite(x1.imag) and np.isfinite(x2.real) and np.isfinite(x2.imag))
+    if not ok:
+        return zero, zero, zero, False
+    return x0, x1, x2, True
+
+
+@numba.njit(cache=True, nogil=True)
 def _solve3_kernel(z0, w, b, rhs, x, bad):
     """``(z0 + i w b) x = rhs`` by Cramer's rule for every row and frequency."""
     n, nf = w.shape
     for r in range(n):
         for f in range(nf):
             z = z0[r, f] + 1j * w[r, f] * b[r]
-            c0 = z[1, 1] * z[2, 2] - z[1, 2] * z[2, 1]
-            c1 = z[1, 2] * z[2, 0] - z[1, 0] * z[2, 2]
-            c2 = z[1, 0] * z[2, 1] - z[1, 1] * z[2, 0]
-            det = z[0, 0] * c0 + z[0, 1] * c1 + z[0, 2] * c2
-            y0, y1, y2 = rhs[r, f, 0], rhs[r, f, 1], rhs[r, f, 2]
-            if det == 0:
-                bad[r, f] = True
-                x[r, f, 0] = x[r, f, 1] = x[r, f, 2] = 0.0
-                continue
-            x0 = (c0 * y0 + (z[0, 2] * z[2, 1] - z[0, 1] * z[2, 2]) * y1
-                  + (z[0, 1] * z[1, 2] - z[0, 2] * z[1, 1]) * y2) / det
-            x1 = (c1 * y0 + (z[0, 0] * z[2, 2] - z[0, 2] * z[2, 0]) * y1
-                  + (z[0, 2] * z[1, 0] - z[0, 0] * z[1, 2]) * y2) / det
-            x2 = (c2 * y0 + (z[0, 1] * z[2, 0] - z[0, 0] * z[2, 1]) * y1
-                  + (z[0, 0] * z[1, 1] - z[0, 1] * z[1, 0]) * y2) / det
-            ok = (np.isfinite(x0.real) and np.isfinite(x0.imag) and np.isfinite(x1.real)
-                  and np.isfinite(x1.imag) and np.isfinite(x2.real) and np.isfinite(x2.imag))
+            x0, x1, x2, ok = _solve3_one(z, rhs[r, f, 0], rhs[r, f, 1], rhs[r, f, 2])
             bad[r, f] = not ok
-            x[r, f, 0], x[r, f, 1], x[r, f, 2] = (x0, x1, x2) if ok else (0.0, 0.0, 0.0)
+            x[r, f, 0], x[r, f, 1], x[r, f, 2] = x0, x1, x2
+
+
+@numba.njit(cache=True, nogil=True)
+def _drag_step_kernel(rows, z0, w, weighted, force, u, wz, zq, cl, c_keel, side, keel):
+    """One step of the drag fixed point for the rows ``rows``, fused (no (n, N, q)
+    temporaries): the linearised drag's damping and force (:func:`.drag.drag_terms`) from
+    the strips' coefficients ``cl`` (m, q) (``c_side x length``) and ``c_keel`` (m,), the
+    RAOs (:func:`_solve3_one`) and the integrals of the squared relative velocities
+    (:func:`.drag.relative_sigmas`) into ``side`` (m, q) and ``keel`` (m,)."""
+    nf, nq = w.shape[1], zq.shape[1]
+    z = np.empty((3, 3), np.complex128)
+    for i in range(rows.size):
+        r = rows[i]
+        b00, b02, b22 = 0.0, 0.0, 0.0
+        for q in range(nq):
+            b00 += cl[i, q]
+            b02 += cl[i, q] * zq[r, q]
+            b22 += cl[i, q] * zq[r, q] * zq[r, q]
+        for f in range(nf):
+            iw = 1j * w[r, f]
+            z[:, :] = z0[r, f]
+            z[0, 0] += iw * b00
+            z[0, 2] += iw * b02
+            z[2, 0] += iw * b02
+            z[2, 2] += iw * b22
+            z[1, 1] += iw * c_keel[i]
+            xs, xp = 0.0 + 0.0j, 0.0 + 0.0j
+            for q in range(nq):
+                xs += u[r, f, q] * cl[i, q]
+                xp += u[r, f, q] * (cl[i, q] * zq[r, q])
+            x0, x1, x2, _ = _solve3_one(z, force[r, f, 0] + xs, force[r, f, 1] + c_keel[i] * wz[r, f],
+                                        force[r, f, 2] + xp)
+            weight = weighted[r, f]
+            for q in range(nq):
+                ur = u[r, f, q] - iw * (x0 + zq[r, q] * x2)
+                side[i, q] += (ur.real * ur.real + ur.imag * ur.imag) * weight
+            wr = wz[r, f] - iw * x1
+            keel[i] += (wr.real * wr.real + wr.imag * wr.imag) * weight
 
 
 def solve3(z0, w, b, rhs):
@@ -92,45 +135,12 @@ def solve3(z0, w, b, rhs):
 
 
 def coupled_frequencies(base, *, mass, added_mass, stiffness, start):
-    """Coupled natural frequencies (n, 3) [rad/s] and mode shapes (n, 3, 3) (columns).
-
-    ``mass``, ``stiffness`` (n, 3, 3); ``added_mass`` (n, n_base, 3, 3) on ``base`` (or its
-    :class:`.spectral_grid.RowSpline`);
-    ``start`` (n, 3) the uncoupled estimates, which also label the modes: the k-th lowest
-    coupled frequency belongs to the mode with the k-th lowest uncoupled one. Each mode's
-    frequency iterates ``w_j = sqrt(lambda_j(C, M + A(w_j)))`` to :data:`MODE_TOL`; a mode
-    without a positive eigenvalue has frequency 0 (as the uncoupled estimate). On designs
-    without heave restoring (unacceptable anyway) the labels of the other two modes can
-    alternate from one iteration to the next; the iterate after :data:`MODE_ITER` steps is
-    kept for them (only the grid's clustering uses it there).
-    """
-    n = mass.shape[0]
-    base = np.asarray(base, float)
-    rank = np.argsort(np.argsort(start, axis=1, kind="stable"), axis=1)   # (n, 3)
-    w = np.clip(np.asarray(start, float), base[0], base[-1])
-    active = np.arange(n)
-    lam = np.zeros((n, 3))
-    vec = np.tile(np.eye(3), (n, 1, 1))
+    """Coupled natural frequencies (n, 3) [rad/s] and mode shapes (n, 3, 3) (columns) of
+    :func:`.modes.coupled_frequencies`; ``added_mass`` (n, n_base, 3, 3) on ``base`` or its
+    :class:`.spectral_grid.RowSpline`."""
     spline = (added_mass if isinstance(added_mass, spectral_grid.RowSpline)
               else spectral_grid.RowSpline(base, added_mass))
-    for _ in range(MODE_ITER):
-        a = spline.at(w[active], active)                                   # (m, 3, 3, 3)
-        mat = np.linalg.solve(mass[active, None] + a, np.broadcast_to(
-            stiffness[active, None], a.shape))                             # (m, 3 modes, 3, 3)
-        val, v = np.linalg.eig(mat)
-        order = np.argsort(val.real, axis=-1)
-        pick = np.take_along_axis(order, rank[active][..., None], axis=-1)[..., 0]  # (m, 3)
-        lam_a = np.take_along_axis(val.real, pick[..., None], axis=-1)[..., 0]
-        new = np.clip(np.sqrt(np.maximum(lam_a, 0.0)), base[0], base[-1])
-        moving = np.any(np.abs(new - w[active]) > MODE_TOL * np.maximum(new, 1.0), axis=1)
-        lam[active] = lam_a
-        vec[active] = np.take_along_axis(v.real, pick[:, :, None, None], axis=-1)[..., 0] \
-            .transpose(0, 2, 1)
-        w[active] = new
-        active = active[moving]
-        if active.size == 0:
-            break
-    return np.sqrt(np.maximum(lam, 0.0)), vec
+    return modes.coupled_frequencies(spline, mass=mass, stiffness=stiffness, start=start)
 
 
 def _modal_widths(freq, vec, mass, a_at, b_at):
@@ -150,14 +160,25 @@ class _Rows:
         self.z0, self.iw, self.force = z0 + 1j * w[..., None, None] * damping, 1j * w, force
         self.zq, self.lq = drag.side_strips(draft)
         self.u, self.wz = drag.wave_velocities(w, k, depth, self.zq, draft)
-        self.radius, self.cd_side, self.cd_keel = radius, cd_side, cd_keel
+        self.radius, self.cd_side, self.cd_keel = np.asarray(radius, float), cd_side, cd_keel
+        c = np.ascontiguousarray
+        self._fused = (c(self.z0, complex), c(w, float), c(weights * spectrum, float),
+                       c(force, complex), c(self.u, complex), c(self.wz, complex), c(self.zq, float))
 
-    def take(self, idx):
-        new = object.__new__(_Rows)
-        for key, val in vars(self).items():
-            arr = np.asarray(val)
-            new.__dict__[key] = arr[idx] if arr.ndim and arr.shape[0] == self.w.shape[0] else val
-        return new
+    def step(self, sig, idx):
+        """The sigmas (m, q + 1) that one fixed-point step gives from ``sig`` (m, q + 1) on
+        the rows ``idx`` (m,): :meth:`sigmas` of :meth:`response`, fused in one kernel."""
+        def pick(v):
+            return np.asarray(v, float)[idx] if np.ndim(v) else v
+
+        c_side, c_keel = drag.linear_coefficients(sig[:, :-1], sig[:, -1], radius=self.radius[idx],
+                                                  cd_side=pick(self.cd_side),
+                                                  cd_keel=pick(self.cd_keel))
+        side, keel = np.zeros(c_side.shape), np.zeros(idx.size)
+        _drag_step_kernel(np.asarray(idx, np.int64), *self._fused[:6], self._fused[6],
+                          np.ascontiguousarray(c_side * self.lq[idx]),
+                          np.ascontiguousarray(np.broadcast_to(c_keel, idx.shape), float), side, keel)
+        return np.concatenate([np.sqrt(side), np.sqrt(keel)[:, None]], axis=1)
 
     def response(self, sig):
         """RAOs (n, N, 3), singular flags and the drag damping for sigmas (n, q + 1)."""
@@ -186,8 +207,7 @@ def iterate_drag(rows: _Rows, start, *, steps=None, tol=DRAG_TOL, max_iter=DRAG_
     active = np.arange(n)
     count = steps if steps is not None else max_iter
     for it in range(count):
-        sub = rows if active.size == n else rows.take(active)
-        g = sub.sigmas(sub.response(x[active])[0]) - x[active]
+        g = rows.step(x[active], active) - x[active]
         if steps is None:
             scale = np.maximum(np.abs(x[active]).max(axis=1), 1e-30)
             ok = np.abs(g).max(axis=1) <= tol * scale

@@ -45,7 +45,6 @@ from functools import lru_cache
 
 import numba
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 #: share of the nodes spread uniformly over the band (the rest is split among the peaks)
 UNIFORM_SHARE = 0.4
@@ -140,16 +139,85 @@ def resolved_grid(n_points: int, lo: float, hi: float, centres, widths):
 
 
 @lru_cache(maxsize=8)
-def _spline_operator(base_bytes: bytes) -> np.ndarray:
-    """Coefficients (4, n_base - 1, n_base) of the not-a-knot cubic spline as a linear map
-    of the values on the grid (the spline of each unit vector)."""
-    base = np.frombuffer(base_bytes)
-    return CubicSpline(base, np.eye(base.size), axis=0).c
+def _spline_system(base_bytes: bytes):
+    """The not-a-knot spline's tridiagonal system for the slopes on the grid (as
+    ``scipy.interpolate.CubicSpline`` builds it), factored once (Thomas's algorithm): the
+    grid, its steps, the sub-diagonal, the eliminated super-diagonal and the pivots' inverses."""
+    x = np.frombuffer(base_bytes).copy()
+    if x.size < 4 or np.any(np.diff(x) <= 0):
+        raise ValueError("a row spline needs at least 4 ascending grid points")
+    dx = np.diff(x)
+    n = x.size
+    sub, diag, sup = np.zeros(n), np.zeros(n), np.zeros(n)
+    diag[0], sup[0] = dx[1], x[2] - x[0]
+    sub[1:-1], diag[1:-1], sup[1:-1] = dx[1:], 2.0 * (dx[:-1] + dx[1:]), dx[:-1]
+    sub[-1], diag[-1] = x[-1] - x[-3], dx[-2]
+    elim, inv = np.zeros(n), np.zeros(n)
+    inv[0] = 1.0 / diag[0]
+    elim[0] = sup[0] * inv[0]
+    for k in range(1, n):
+        inv[k] = 1.0 / (diag[k] - sub[k] * elim[k - 1])
+        elim[k] = sup[k] * inv[k]
+    return x, dx, sub, elim, inv
+
+
+@numba.njit(cache=True, nogil=True)
+def _spline_coefficients(x, dx, sub, elim, inv, values, out):
+    """Not-a-knot cubic spline coefficients ``out`` (4, nb - 1, n, c) of ``values`` (n, nb, c)
+    (real or complex): the slopes by the factored tridiagonal system of
+    :func:`_spline_system`, then each interval's cubic in ``t = w - x_k`` (scipy's layout:
+    ``c[0] t^3 + c[1] t^2 + c[2] t + c[3]``)."""
+    n, nb, nc = values.shape
+    slope = np.empty(nb - 1, values.dtype)
+    d = np.empty(nb, values.dtype)
+    for r in range(n):
+        for c in range(nc):
+            for k in range(nb - 1):
+                slope[k] = (values[r, k + 1, c] - values[r, k, c]) / dx[k]
+            span0, span1 = x[2] - x[0], x[-1] - x[-3]
+            rhs = ((dx[0] + 2.0 * span0) * dx[1] * slope[0] + dx[0] ** 2 * slope[1]) / span0
+            d[0] = rhs * inv[0]
+            for k in range(1, nb - 1):
+                rhs = 3.0 * (dx[k] * slope[k - 1] + dx[k - 1] * slope[k])
+                d[k] = (rhs - sub[k] * d[k - 1]) * inv[k]
+            rhs = (dx[-1] ** 2 * slope[-2] + (2.0 * span1 + dx[-1]) * dx[-2] * slope[-1]) / span1
+            d[nb - 1] = (rhs - sub[nb - 1] * d[nb - 2]) * inv[nb - 1]
+            for k in range(nb - 2, -1, -1):
+                d[k] -= elim[k] * d[k + 1]
+            for k in range(nb - 1):
+                t = (d[k] + d[k + 1] - 2.0 * slope[k]) / dx[k]
+                out[0, k, r, c] = t / dx[k]
+                out[1, k, r, c] = (slope[k] - d[k]) / dx[k] - t
+                out[2, k, r, c] = d[k]
+                out[3, k, r, c] = values[r, k, c]
+
+
+@numba.njit(cache=True, nogil=True)
+def _spline_kernel(base, coef, rows, nodes, out):
+    """``out[i, k] = spline of row rows[i] at nodes[i, k]`` (every component), Horner's rule
+    on the interval's coefficients ``coef`` (4, nb - 1, n, c); the interval as
+    ``searchsorted(base, w) - 1`` clipped to the ends (extrapolation by the end cubics)."""
+    nb = base.size
+    for i in range(rows.size):
+        r = rows[i]
+        for k in range(nodes.shape[1]):
+            w = nodes[i, k]
+            seg = min(max(np.searchsorted(base, w) - 1, 0), nb - 2)
+            t = w - base[seg]
+            for c in range(coef.shape[3]):
+                out[i, k, c] = ((coef[0, seg, r, c] * t + coef[1, seg, r, c]) * t
+                                + coef[2, seg, r, c]) * t + coef[3, seg, r, c]
 
 
 class RowSpline:
     """Not-a-knot cubic splines of values (n, n_base, ...) on the common grid ``base``, one per
     row and trailing component, evaluated at each row's own nodes (:meth:`at`).
+
+    The coefficients of all rows and components (:func:`_spline_coefficients`, the slopes'
+    tridiagonal system factored once per grid) are stored as ``coef`` (4, n_base - 1, n, c)
+    (power of the local variable, interval, row, component); :meth:`at` evaluates them in
+    a compiled loop (:func:`_spline_kernel`). Equal to ``scipy.interpolate.CubicSpline``
+    (not-a-knot) to rounding (``tests/test_spectral_grid.py``).
 
     With ``phase`` (a callable ``phase(w) -> (n, len(w))`` or ``(n, k)`` array of the phase
     [rad] to remove), complex values are interpolated as ``values exp(-i phase)`` and
@@ -158,31 +226,25 @@ class RowSpline:
     """
 
     def __init__(self, base, values, *, phase=None):
-        self.base = np.asarray(base, float)
+        self.base = np.ascontiguousarray(base, dtype=float)
         v = np.asarray(values)
         self.phase, self.tail = phase, v.shape[2:]
         if phase is not None:
             v = v * np.exp(-1j * phase(self.base[None, :])).reshape(
                 v.shape[:2] + (1,) * (v.ndim - 2))
-        op = _spline_operator(np.ascontiguousarray(self.base).tobytes())   # (4, nb-1, nb)
         n, nb = v.shape[0], self.base.size
-        flat = v.reshape(n, nb, -1)
-        if np.iscomplexobj(flat):   # real matrix products (BLAS) of the two parts
-            coef = (op.reshape(-1, nb) @ flat.real) + 1j * (op.reshape(-1, nb) @ flat.imag)
-        else:
-            coef = op.reshape(-1, nb) @ flat
-        self.coef = coef.reshape(n, 4, nb - 1, -1)                         # (n, 4, nb-1, c)
+        flat = np.ascontiguousarray(v.reshape(n, nb, -1))
+        flat = flat.astype(complex if np.iscomplexobj(flat) else float, copy=False)
+        self.coef = np.empty((4, nb - 1, n, flat.shape[2]), flat.dtype)    # (4, nb-1, n, c)
+        _spline_coefficients(*_spline_system(self.base.tobytes()), flat, self.coef)
 
     def at(self, nodes, rows=None):
         """Values (m, k, ...) at ``nodes`` (m, k) of the rows ``rows`` (default all)."""
-        base = self.base
-        rows = np.arange(self.coef.shape[0]) if rows is None else np.asarray(rows)
-        j = np.clip(np.searchsorted(base, nodes) - 1, 0, base.size - 2)   # (m, k)
-        t = nodes - base[j]
-        r = rows[:, None]
-        out = self.coef[r, 0, j]
-        for order in (1, 2, 3):
-            out = out * t[..., None] + self.coef[r, order, j]
+        nodes = np.ascontiguousarray(nodes, dtype=float)
+        n = self.coef.shape[2]
+        rows = np.arange(n) if rows is None else np.asarray(rows)
+        out = np.empty(nodes.shape + (self.coef.shape[3],), self.coef.dtype)
+        _spline_kernel(self.base, self.coef, rows.astype(np.int64), nodes, out)
         out = out.reshape(nodes.shape + self.tail)
         if self.phase is not None:
             out = out * np.exp(1j * self.phase(nodes)).reshape(

@@ -9,7 +9,7 @@ import logging
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo.constants import N_RESOLVED, WIND_SPEED, default_omega
+from fowt_mdo.constants import N_RESOLVED, WIND_SPEED, default_omega, resolved_base_omega
 from fowt_mdo.physics import conventions
 
 logger = logging.getLogger(__name__)
@@ -26,7 +26,10 @@ def build_problem(*, mooring, num_designs=1, omega=None, hydro_backend="analytic
     ``options``: its overrides (``rotor``, ``grid``, ``natural_frequencies``, ``wall_wave``,
     ``cd_side``, ``cd_keel``, ``stability_convention``) and the other criteria options
     (``pitch_sigma``, ``static_pitch_classes``); ``wind_speed`` [m/s] of the rotor's
-    operating point; ``grid_points`` of a resolved grid.
+    operating point; ``grid_points`` of a resolved grid. ``omega``: the common frequency
+    grid [rad/s]; default the uniform 80 points of the thesis's grid
+    (:func:`fowt_mdo.constants.default_omega`), or with the resolved grid its 60-point base
+    (:func:`fowt_mdo.constants.resolved_base_omega`), which the coefficients are solved on.
     ``comm``: the problem's communicator; None: :func:`fowt_mdo.optimise.mpi.model_comm`
     (``MPI.COMM_SELF`` on every rank under ``mpirun``, a serial one otherwise, so that an
     installed mpi4py does not initialise MPI in every process).
@@ -34,10 +37,13 @@ def build_problem(*, mooring, num_designs=1, omega=None, hydro_backend="analytic
     from fowt_mdo.components.group import FOWTGroup
     from fowt_mdo.optimise import mpi as driver_mpi
 
-    w = default_omega() if omega is None else np.asarray(omega, float)
     load_compiled_kernels()
     chosen = conventions.resolve(physics, **{k: options.pop(k) for k in list(options)
                                              if k in conventions.CHOICES})
+    if omega is not None:
+        w = np.asarray(omega, float)
+    else:
+        w = resolved_base_omega() if chosen["grid"] == "resolved" else default_omega()
     group = FOWTGroup(num_designs=int(num_designs), mooring=mooring, omega=w,
                       hydro_backend=hydro_backend, spectrum=spectrum,
                       tp=None if tp is None else float(tp), wind_speed=float(wind_speed),

@@ -77,7 +77,8 @@ class Study:
         NSGA-II population (>= 4), generations (>= 1, the initial population counts as
         generation 1) and random seed.
     omega : sequence of float, optional
-        Frequency grid [rad/s]; default :func:`fowt_mdo.constants.default_omega`.
+        Frequency grid [rad/s]; default that of :func:`fowt_mdo.study.model.build_problem`
+        (the thesis's uniform 80 points, or the 60-point base of the resolved grid).
     hydro_backend : str
         ``"analytic"`` (default) or ``"bem"``.
     criteria : dict

@@ -55,13 +55,20 @@ Truncation and convergence
 - Inner series: ``n_inner`` modes plus the remainder (frequency independent).
 - Orders ``m >= 2`` above ``k d =`` :data:`KD_DEEP` are MacCamy-Fuchs's (the gap changes
   them by ~``exp(-2 k d)``; 1e-4 measured).
-- Frequencies: every grid frequency by default; optionally ``n_nodes`` equally spaced
-  nodes, from which each order's gap factor ``psi_m / psi_m^MF`` (1 for a bottom-mounted
-  cylinder) and the radiated elevations are interpolated locally (4-point Lagrange) and the
-  MacCamy-Fuchs terms evaluated exactly at every frequency (:func:`.wall_kernels.assemble`):
-  the creeping-wave ripples of ``|eta|`` (large deep hulls, 0.6-1 rad/s) are in the exact
-  part. Errors from 27 of 80 nodes: 1e-2 of the incident amplitude, 3 % of the radiated
-  (results_wall.md), hence off by default.
+- Frequencies: every grid frequency by default; optionally nodes, from which each
+  order's gap factor ``psi_m / psi_m^MF`` (1 for a bottom-mounted cylinder) and the
+  radiated elevations are interpolated locally (4-point Lagrange) and the MacCamy-Fuchs
+  terms evaluated exactly at every frequency (:func:`.wall_kernels.assemble`): the
+  creeping-wave ripples of ``|eta|`` (large deep hulls, 0.6-1 rad/s) are in the exact part.
+  ``n_nodes`` equally spaced nodes: 27 of 80 err by 1e-2 of the incident amplitude, 3 % of
+  the radiated (results_wall.md). ``n_nodes="band"`` (:func:`band_nodes`, what the model
+  uses): 29 nodes on 0.05-4 rad/s, spaced 0.075 rad/s on 0.25-1.75 rad/s, where the gap
+  factors of the lower orders turn fastest with ``k d`` and ``k a``, and 0.25-0.5 rad/s
+  above, where the orders ``m >= 2`` are MacCamy-Fuchs's or nearly (``exp(-2 k d)``) and
+  the rest is smooth: against every frequency solved (150 random hulls, 200 and 60 m)
+  ``eta_wave`` within 9e-4 of the incident amplitude below 1.75 rad/s and 6e-3 above, the
+  radiated elevations within 4e-3 / 6e-3 of each mode's maximum; the RMS relative free
+  surface of 600 random designs at Hs 6 and 10 m within 5.4e-4 (median 3e-5).
 - Measured against the reference (3000 modes): ``eta_wave`` within 3.5e-3 of the incident
   amplitude, the radiated elevations within ~1 % up to 2 rad/s (2.5 % pitch of a 4 m, 3 m
   draft hull in 200 m) and 3 % at 3-4 rad/s (results_wall.md).
@@ -97,8 +104,11 @@ N_INNER = 200
 TAPER = 0.5
 #: frequencies solved before interpolation: None solves every frequency of the grid (the
 #: default; 27 equally spaced nodes of 0.05-4 rad/s err by up to 1e-2 of the incident
-#: amplitude and 3 % of the radiated elevations, benchmarks/results_wall.md)
+#: amplitude and 3 % of the radiated elevations, benchmarks/results_wall.md); "band" the
+#: nodes of :func:`band_nodes`
 N_NODES = None
+#: the spacing of :func:`band_nodes` [rad/s]: (upper end of a band, spacing in it)
+BAND_SPACING = ((0.25, 0.1), (1.75, 0.075), (2.5, 0.25), (np.inf, 0.5))
 M_TOL = 1e-6
 CHUNK = 64
 #: above this k d the orders m >= 2 are taken as the bottom-mounted cylinder's (MacCamy-Fuchs):
@@ -260,14 +270,31 @@ def local_weights(x, nodes):
     return wt, idx.astype(np.int64)
 
 
+def band_nodes(lo, hi):
+    """Nodes on ``[lo, hi]`` with the spacing of :data:`BAND_SPACING` (fine where the gap
+    factors turn, module docstring): each band ``[start, end]`` within ``[lo, hi]`` split
+    into the fewest equal steps no longer than its spacing; ``lo`` and ``hi`` included."""
+    edges = [lo] + [e for e, _ in BAND_SPACING if lo < e < hi] + [hi]
+    spacing = [next(sp for e, sp in BAND_SPACING if x < e) for x in edges[:-1]]
+    parts = [np.linspace(a, b, int(np.ceil((b - a) / sp - 1e-9)) + 1)[:-1]
+             for a, b, sp in zip(edges[:-1], edges[1:], spacing)]
+    return np.append(np.concatenate(parts), hi)
+
+
 def interpolation_nodes(omega, n_nodes=N_NODES):
-    """The frequencies solved: ``omega`` itself if it has at most ``n_nodes`` points (or
-    ``n_nodes`` is None), else ``n_nodes`` equally spaced points on
-    ``[omega.min(), omega.max()]``."""
+    """The frequencies solved: ``omega`` itself if ``n_nodes`` is None or the grid has no
+    more points than the nodes would; else ``n_nodes`` equally spaced points on
+    ``[omega.min(), omega.max()]``, or with ``n_nodes="band"`` :func:`band_nodes` there."""
     w = np.asarray(omega, float)
-    if n_nodes is None or w.size <= max(int(n_nodes), 4):
+    if n_nodes is None:
         return w
-    return np.linspace(w.min(), w.max(), int(n_nodes))
+    if isinstance(n_nodes, str):
+        if n_nodes != "band":
+            raise ValueError(f"n_nodes must be None, an integer or 'band', got {n_nodes!r}")
+        nodes = band_nodes(float(w.min()), float(w.max()))
+    else:
+        nodes = np.linspace(w.min(), w.max(), int(n_nodes))
+    return w if w.size <= max(nodes.size, 4) else nodes
 
 
 def wall_elevation(radius, draft, depth, omega, *, rho=RHO_WATER, g=G, n_modes=N_MODES,
@@ -283,8 +310,9 @@ def wall_elevation(radius, draft, depth, omega, *, rho=RHO_WATER, g=G, n_modes=N
     rho, g : float
         water density (unused: elevations are kinematic) and gravity.
     n_modes, n_inner, taper, n_nodes, chunk, n_gram
-        truncation (module docstring), frequency nodes, hulls per compiled call, outer
-        modes of the Gram sums.
+        truncation (module docstring), frequency nodes (None: every frequency; an integer:
+        that many equally spaced; "band": :func:`band_nodes`), hulls per compiled call,
+        outer modes of the Gram sums.
 
     Returns
     -------
