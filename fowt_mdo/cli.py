@@ -7,11 +7,13 @@
     run_problem PROBLEM.py --sweep [--radii R,R,...] [--volumes N] [--run-dir DIR]
     run_problem problems/thesis_study.py [--run-dir DIR] [--resume] [--pop-size N]
                            [--generations N] [--seed S] [--radii R,R,...] [--volumes N]
+    run_problem PROBLEM.py [--sweep] --explorer [--run-dir DIR]
 
 A script's ``study`` is a :class:`fowt_mdo.study.Study` (NSGA-II, or with ``--sweep`` the
 thesis's full-factorial grid of its class, depth and sea state; ``--radii`` and
 ``--volumes`` restrict the grid) or a :class:`fowt_mdo.study.campaign.ThesisStudy` (the
-thesis's ten cases and the study report). What each mode does in its run folder is
+thesis's ten cases and the study report). ``--explorer`` rebuilds a run folder's
+``explorer.html`` from its record, evaluating nothing. What each mode does in its run folder is
 :mod:`fowt_mdo.study.run`; :data:`MODE_OPTIONS` says which options each mode takes. This
 module parses, picks the mode and turns the outcome into an exit code.
 
@@ -37,15 +39,16 @@ logger = logging.getLogger("fowt_mdo.cli")
 PROG = "run_problem"
 #: the options that pick or shape a mode (argparse dests, in the order of the help)
 OPTIONS = ("pop_size", "generations", "seed", "resume", "trust_record", "n2", "sweep", "radii",
-           "volumes")
+           "volumes", "explorer")
 #: the options each mode takes (besides --run-dir), and what to say of any other option
 #: given: "<option> does not apply to <what>"
 MODE_OPTIONS = {
-    "nsga2": ({"pop_size", "generations", "seed", "resume", "trust_record", "n2"},
+    "nsga2": ({"pop_size", "generations", "seed", "resume", "trust_record", "n2", "explorer"},
               "an NSGA-II run (--radii and --volumes restrict a sweep: add --sweep)"),
-    "sweep": ({"sweep", "radii", "volumes"},
+    "sweep": ({"sweep", "radii", "volumes", "explorer"},
               "--sweep (a sweep evaluates the grid once: no NSGA-II settings, --resume or --n2)"),
-    "thesis study": ({"pop_size", "generations", "seed", "resume", "radii", "volumes"},
+    "thesis study": ({"pop_size", "generations", "seed", "resume", "radii", "volumes",
+                      "explorer"},
                      "the thesis study (--sweep and --n2 apply to one problem)"),
 }
 
@@ -76,6 +79,9 @@ def _parser(with_problem: bool) -> argparse.ArgumentParser:
                    help="sweep only these hull radii [m] (default: the thesis's 37)")
     p.add_argument("--volumes", type=_count, metavar="N",
                    help="sweep N volumes per radius (default: the thesis's 21)")
+    p.add_argument("--explorer", action="store_true",
+                   help="rebuild explorer.html from the record in the run folder (with --sweep: "
+                        "the sweep's folder) and stop; evaluates nothing")
     return p
 
 
@@ -191,6 +197,10 @@ def _dispatch(study, args) -> int:
     elif args.sweep:
         _not_under_mpirun("--sweep (it batches the grid in one process)")
     _check_options(mode, args)
+    if args.explorer:
+        _explorer_alone(args)
+        _not_under_mpirun("--explorer (it writes one page)")
+        return run.explorer(study, args.run_dir, sweep=args.sweep)
     try:
         study = study.replace(**_overrides(mode, args))
     except ValueError as err:
@@ -214,6 +224,17 @@ def _check_options(mode: str, args) -> None:
         flags = [f"--{name.replace('_', '-')}" for name in given]
         verb = "does" if len(flags) == 1 else "do"
         raise UsageError(f"{' and '.join(flags)} {verb} not apply to {what}")
+
+
+def _explorer_alone(args) -> None:
+    """Refuse, in one line, what does not go with ``--explorer`` (which only reads the
+    record): every option but ``--run-dir`` and ``--sweep``."""
+    given = [f"--{name.replace('_', '-')}" for name in OPTIONS
+             if name not in ("explorer", "sweep") and getattr(args, name) not in (None, False)]
+    if given:
+        verb = "does" if len(given) == 1 else "do"
+        raise UsageError(f"{' and '.join(given)} {verb} not apply to --explorer (it rebuilds the "
+                         "page from the record, evaluating nothing)")
 
 
 def _overrides(mode: str, args) -> dict:

@@ -28,6 +28,10 @@
     /checkpoint     uint8 bytes: the pickled pymoo algorithm after last_generation
 
 Tables are chunked and resizable: a generation is appended with one write per table.
+
+Steps after the run may add a group of their own at the root (``/explorer``, the Pareto
+explorer's card data), written and read through :mod:`fowt_mdo.recorders.extras`; the
+recorder and :func:`fowt_mdo.recorders.read_run` ignore such groups.
 """
 
 from __future__ import annotations

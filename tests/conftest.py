@@ -34,6 +34,8 @@ MODULE_KIND = {
     "test_hydro_bem": "unit", "test_mooring": "unit", "test_platform": "unit",
     "test_waves_turbine": "unit", "test_rotor": "unit", "test_wall_elevation": "unit",
     "test_spectral_grid": "unit", "test_drag": "unit", "test_coupled_modes": "unit",
+    "test_explorer_profile": "unit", "test_explorer_data": "integration",
+    "test_explorer_browser": "end_to_end",
     "test_physics_switch": "integration",
     "test_model": "integration", "test_evaluate_workers": "integration",
     "test_properties": "integration", "test_recorder": "integration",

@@ -6,6 +6,8 @@
 
 The NSGA-II run folder (default ``runs/<problem>/``) holds ``record.h5`` (every evaluation
 and generation, :mod:`fowt_mdo.recorders`), ``pareto.csv``, the PNG views of the front,
+``explorer.html`` (the Pareto explorer, :mod:`fowt_mdo.study.explorer`; a sweep's folder and
+the thesis study's have one too, :func:`explorer` rebuilds it),
 ``run.log`` (debug log, tracebacks of internal errors) and ``.lock`` (one writer at a
 time). Decisions:
 
@@ -156,10 +158,31 @@ def _finish(study, record: Path, run_dir: Path) -> None:
     except OSError as err:
         raise UsageError(f"cannot write the report in {run_dir} ({_os_reason(err)}); the "
                          f"record {record} is complete") from None
+    page = _explorer_step(study, record, run_dir, "continue with --resume to write it")
     print(f"{study.name}: {len(run.cases)} evaluations, {int(run.cases['acceptable'].sum())} "
           f"acceptable, {len(table)} on the Pareto front ({run.metadata['status']})")
     print(format_table(table))
-    print(f"record, pareto.csv and plots in {run_dir}")
+    print(f"record, pareto.csv{page} and plots in {run_dir}")
+
+
+def _explorer_step(study, record: Path, run_dir: Path, again: str) -> str:
+    """The end-of-run step of the Pareto explorer: the front's card data into the record
+    (once: a current group is left alone, :mod:`fowt_mdo.study.explorer_data`), then
+    ``explorer.html`` (:mod:`fowt_mdo.study.explorer`); call it holding the folder's lock.
+    Returns ``", explorer.html"`` for the closing line, or ``""`` when the folder could
+    not take it: then a warning says so and how to write it ``again`` (the page is a view of
+    the record, which is complete; the run does not fail for want of it)."""
+    from fowt_mdo.study.explorer import write_explorer
+    from fowt_mdo.study.explorer_data import record_card_data
+
+    try:
+        record_card_data(record, study, fsync=True)
+        write_explorer(run_dir, title=study.name)
+    except OSError as err:
+        logger.warning("explorer.html not written in %s (%s); the record %s is complete: once "
+                       "there is room, %s", run_dir, _os_reason(err), record, again)
+        return ""
+    return ", explorer.html"
 
 
 def _os_reason(err: OSError) -> str:
@@ -221,9 +244,11 @@ def sweep(study, run_dir=None, *, radii=None, n_volumes=None) -> int:
     with locked_and_logged(run_dir):
         summary = run_sweep(study, run_dir, radii=radii, listener=_sweep_progress,
                             n_volumes=N_VOLUMES if n_volumes is None else n_volumes)
+        page = _explorer_step(study, run_dir / SWEEP_RECORD, run_dir,
+                              "--sweep --explorer writes the page (without its cards)")
     print(summary_line(summary))
     print(format_table(report_table(read_run(run_dir / SWEEP_RECORD).pareto)))
-    print(f"record, summary.json, pareto.csv and plots in {run_dir}")
+    print(f"record, summary.json, pareto.csv{page} and plots in {run_dir}")
     return 0
 
 
@@ -252,8 +277,46 @@ def campaign(plan, run_dir=None, *, resume: bool = False) -> int:
         info = run_study(plan, run_dir, resume=resume)
     except FileExistsError as err:
         raise UsageError(str(err)) from None
+    from fowt_mdo.study.explorer import write_study_explorer
+
+    try:
+        write_study_explorer(plan, run_dir, record_cards=True)
+        page = ", explorer.html"
+    except OSError as err:  # a view of the records, which are complete: said, not fatal
+        logger.warning("explorer.html not written in %s (%s): once there is room, --resume "
+                       "writes it", run_dir, _os_reason(err))
+        page = ""
     counts = pd.read_csv(run_dir / "counts.csv").drop(columns="thesis_note")
     print(markdown(counts))
-    print(f"thesis study done in {info['seconds']:.0f} s; report.md, counts.csv and figures "
-          f"in {run_dir}")
+    print(f"thesis study done in {info['seconds']:.0f} s; report.md, counts.csv{page} and "
+          f"figures in {run_dir}")
+    return 0
+
+
+# ---------------------------------------------------------------------- --explorer
+def explorer(study, run_dir=None, *, sweep: bool = False) -> int:
+    """``run_problem X --explorer``: rebuild ``explorer.html`` from the record(s) in
+    ``run_dir`` (default the mode's folder: ``runs/<name>/``, with ``sweep``
+    ``runs/<name>_sweep/``), evaluating nothing; a folder without a record is a usage error."""
+    from fowt_mdo.recorders import RecordError
+    from fowt_mdo.study.explorer import write_explorer, write_study_explorer
+    from fowt_mdo.study.spec import Study
+
+    name = f"{study.name}_sweep" if sweep else study.name
+    run_dir = Path("runs") / name if run_dir is None else Path(run_dir)
+    try:
+        if isinstance(study, Study):
+            if not (run_dir / RECORD).is_file():
+                raise UsageError(f"--explorer: {run_dir} holds no record to show; run the problem "
+                                 "first, or give the right --run-dir")
+            info = write_explorer(run_dir, title=study.name)
+        else:
+            info = write_study_explorer(study, run_dir)
+    except RecordError as err:
+        raise UsageError(f"--explorer: {err}") from None
+    except OSError as err:
+        raise UsageError(f"--explorer: cannot write {run_dir / 'explorer.html'} "
+                         f"({_os_reason(err)})") from None
+    print(f"wrote {info['path']} ({info['bytes'] / 1e6:.1f} MB: {info['front']} front designs "
+          f"of {info['cases']} evaluations, built in {info['seconds']:.1f} s)")
     return 0
