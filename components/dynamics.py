@@ -9,6 +9,8 @@ from fowt_mdo.constants import N_RESOLVED
 from fowt_mdo.physics import conventions, dynamics, response, waves
 from fowt_mdo.physics.batching import repeated_rows
 
+from .derivatives import DirectionalFD
+
 #: every per-design input but the wave height: rows equal in these have the same RAOs
 #: (when nothing depends on the sea state, i.e. without drag)
 _DESIGN_INPUTS = ("platform_mass_matrix", "added_mass", "damping", "excitation_re",
@@ -19,7 +21,7 @@ _WALL_INPUTS = ("wall_wave_re", "wall_wave_im", "wall_rad_re", "wall_rad_im")
 _THESIS = conventions.PRESETS["thesis"]
 
 
-class DynamicsComp(om.ExplicitComponent):
+class DynamicsComp(DirectionalFD, om.ExplicitComponent):
     """Solves the equations of motion on the frequency grid and integrates a spectrum.
 
     With the thesis's options (uniform grid, no drag, uncoupled frequencies, incident wave
@@ -27,6 +29,9 @@ class DynamicsComp(om.ExplicitComponent):
     response of :func:`fowt_mdo.physics.response.head_sea_response` (resolved grid per row,
     linearised drag, coupled frequencies), the RAO outputs on the common grid.
     """
+
+    SHARED_INPUTS = ("turbine_mass_matrix", "turbine_damping", "hub_height", "cd_side", "cd_keel")
+    CONSTANT_OUTPUTS = ("singular", "drag_failed")
 
     def initialize(self):
         o = self.options

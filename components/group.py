@@ -10,6 +10,24 @@ Design inputs are the promoted outputs of the ``design`` component: ``radius``, 
 ``water_depth``, ``line_tension``, ``line_angle``, ``hs``, each of shape (num_designs,), and
 the drag coefficients ``cd_side``, ``cd_keel`` (scalars; their defaults are the physics
 preset's, :mod:`fowt_mdo.physics.conventions`).
+
+Derivatives (issue 16), decided and measured: the closed-form blocks (platform,
+hydrostatics, merit) declare analytic partials, sparse per design; the turbine has no
+inputs. The statics declares its residual's partials (exact, or differences of the mooring
+force with every design moved at once) and solves its own 3x3 linear systems, so the
+implicit function theorem needs no DirectSolver. The heavy blocks (mooring at zero offset
+and at the offset, hydrodynamics, dynamics) are matrix-free: forward Jacobian-vector
+products by one central difference along the seed with a step per design
+(:mod:`.derivatives`). Not per-component Jacobians: the coefficients are (n, n_w, 6, 6)
+and dynamics reads them all, so a Jacobian would be millions of entries for a population,
+allocated at set-up, and dynamics's columns (n_w x 84 per design) could not be differenced
+in reasonable time. Not a semi-total subgroup either: it would rename every path
+(``dynamics.rao_re`` becomes ``sub.dynamics.rao_re``), which the study, the records and the
+tests read. Matrix-free allocates nothing and ``run_model`` never calls it (throughput and
+set-up unchanged, ``benchmarks/results_derivatives.md``). Forward mode only; one total
+derivative column costs two evaluations of each heavy block, and a seed that spans all
+designs (a total coloring over the design axis) serves the whole batch. Derivatives through
+a component that declares none are refused in one line (:meth:`FOWTGroup._linearize`).
 """
 
 import numpy as np
@@ -21,6 +39,7 @@ from fowt_mdo.physics.hydrodynamics import BACKENDS
 from fowt_mdo.physics.hydrostatics import CONVENTIONS
 from fowt_mdo.physics.waves import SPECTRA
 
+from .derivatives import require_partials
 from .dynamics import DynamicsComp
 from .hydrodynamics import HydrodynamicsComp
 from .hydrostatics import HydrostaticsComp
@@ -98,6 +117,12 @@ class FOWTGroup(om.Group):
             mooring=kind, stability_convention=o["stability_convention"],
             pitch_sigma=o["pitch_sigma"], static_pitch_classes=o["static_pitch_classes"], **nd))
         self._wire()
+
+    def _linearize(self, *args, **kwargs):
+        """Refuse, in one line, derivatives through a component that declares none
+        (:func:`.derivatives.require_partials`): a gradient driver would otherwise get zeros."""
+        require_partials(self)
+        super()._linearize(*args, **kwargs)
 
     def _wire(self):
         geo = ("mooring0", "statics", "mooring")

@@ -5,9 +5,14 @@ import openmdao.api as om
 
 from fowt_mdo.physics.hydrodynamics import BACKENDS, batch_coefficients
 
+from .derivatives import DirectionalFD
 
-class HydrodynamicsComp(om.ExplicitComponent):
+
+class HydrodynamicsComp(DirectionalFD, om.ExplicitComponent):
     """Frequency-domain coefficients on the model's frequency grid (analytic backend by default)."""
+
+    SHARED_INPUTS = ()
+    CONSTANT_OUTPUTS = ("failed",)
 
     def initialize(self):
         self.options.declare("num_designs", types=int, default=1, desc="designs per evaluation")

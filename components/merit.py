@@ -1,11 +1,18 @@
-"""Figures of merit block: the three objectives, constraint margins and failure flags."""
+"""Figures of merit block: the three objectives, constraint margins and failure flags.
+
+Partials analytic (:func:`fowt_mdo.physics.partials.margin_partials`), per design; the flags,
+``acceptable`` and the ``solved`` margin are piecewise constant (zero partials: the flags'
+declared with respect to the hull, whose invalid-input flag is a step function of it), the
+largest tension is that of the line that is largest (its partials are that line's).
+"""
 
 import numpy as np
 import openmdao.api as om
 
-from fowt_mdo.constants import DYNAMIC_PITCH_SIGMA, MOORING_TYPES, PITCH
+from fowt_mdo.constants import DYNAMIC_PITCH_SIGMA, MOORING_TYPES, PITCH, TENSION_SIGMA
 from fowt_mdo.physics import criteria
 from fowt_mdo.physics.hydrostatics import CONVENTIONS
+from fowt_mdo.physics.partials import margin_partials
 
 _FLAG_INPUTS = {  # flag name -> input carrying it
     "mooring_zero_offset": "mooring_zero_failed", "static_equilibrium": "no_equilibrium",
@@ -59,6 +66,72 @@ class MeritComp(om.ExplicitComponent):
         self.add_output("flags", shape=(n, len(criteria.FLAG_NAMES)), units=None,
                         desc="failure flags, 1 = failed (criteria.FLAG_NAMES)")
         self.add_output("acceptable", shape=n, units=None, desc="1 where all constraints hold")
+        self._declare_partials(n)
+
+    def _inputs_of(self):
+        """margin_partials' argument name -> (input, flat entry within a design, entries)."""
+        c55 = "c55_system" if self.options["stability_convention"] == "system" else "c55_platform"
+        names = {"c55": (c55, 0, 1), "c55_mooring": ("stiffness", 6 * PITCH + PITCH, 36),
+                 "pitch_rms": ("rms_motion", PITCH, 6)}
+        for j in (0, 1):
+            names[f"tension_static_{j}"] = ("tension_static", j, 2)
+            names[f"tension_rms_{j}"] = ("tension_rms", j, 2)
+        return names
+
+    def _margin_partials(self, inputs):
+        """{input: [(margin column, entry, values (n,))]} of the margins' partials."""
+        o = self.options
+        g = margin_partials(
+            mooring=o["mooring"], radius=inputs["radius"], draft=inputs["draft"],
+            pitch_static=inputs["pitch_static"], pitch_rms=inputs["rms_motion"][:, PITCH],
+            tension_static=inputs["tension_static"], tension_rms=inputs["tension_rms"],
+            free_surface_rms=inputs["free_surface_rms"], concrete_mass=inputs["concrete_mass"],
+            concrete_height=inputs["concrete_height"],
+            displacement_mass=inputs["displacement_mass"], pitch_sigma=o["pitch_sigma"],
+            static_pitch_classes=o["static_pitch_classes"])
+        names, out = self._inputs_of(), {}
+        for (margin, arg), val in g.items():
+            name, entry, _ = names.get(arg, (arg, 0, 1))
+            out.setdefault(name, []).append((criteria.CONSTRAINT_NAMES.index(margin), entry, val))
+        return out
+
+    def _declare_partials(self, n):
+        ar, nc = np.arange(n), len(criteria.CONSTRAINT_NAMES)
+        sizes = {name: size for name, _, size in self._inputs_of().values()}
+        one = {k: np.ones(1) if k not in ("tension_static", "tension_rms", "rms_motion")
+               else np.ones((1, 6)) for k in ("radius", "draft", "pitch_static", "rms_motion",
+                                              "tension_static", "tension_rms", "free_surface_rms",
+                                              "concrete_mass", "concrete_height",
+                                              "displacement_mass")}
+        for name, entries in self._margin_partials(one).items():
+            size = sizes.get(name, 1)
+            self.declare_partials("margins", name,
+                                  rows=(nc * ar[:, None] + [c for c, _, _ in entries]).ravel(),
+                                  cols=(size * ar[:, None] + [e for _, e, _ in entries]).ravel())
+        self.declare_partials("nacelle_rms_acc", "nacelle_rms_acc_in", rows=ar, cols=ar, val=1.0)
+        self.declare_partials("displacement", "displacement_mass", rows=ar, cols=ar, val=1.0)
+        for name in ("tension_static", "tension_rms"):
+            self.declare_partials("max_tension", name, rows=np.repeat(ar, 2), cols=np.arange(2 * n))
+        # inputs that only raise flags (or the C55 of the convention not chosen): no partials
+        unused = "c55_platform" if self.options["stability_convention"] == "system" else "c55_system"
+        self.declare_partials("*", ["water_depth", "line_tension", "hs", "drag_failed", unused,
+                                    *_FLAG_INPUTS.values()], dependent=False)
+        # the invalid-input flag is a step function of the hull: zero derivative wherever it
+        # has one, declared as such (a flag that the design variables cannot move would be
+        # a constraint no driver can act on, and OpenMDAO says so)
+        nf = len(criteria.FLAG_NAMES)
+        for name in ("radius", "draft"):   # values set in compute_partials (all zero)
+            self.declare_partials("flags", name, rows=nf * ar, cols=ar)
+
+    def compute_partials(self, inputs, partials):
+        for name in ("radius", "draft"):
+            partials["flags", name] = 0.0
+        for name, entries in self._margin_partials(inputs).items():
+            partials["margins", name] = np.stack([v for _, _, v in entries], axis=1).ravel()
+        t = inputs["tension_static"] + TENSION_SIGMA * inputs["tension_rms"]
+        largest = (np.arange(2)[None, :] == np.argmax(t, axis=1)[:, None]).astype(float)
+        partials["max_tension", "tension_static"] = largest.ravel()
+        partials["max_tension", "tension_rms"] = (TENSION_SIGMA * largest).ravel()
 
     def compute(self, inputs, outputs):
         opt = self.options

@@ -8,6 +8,8 @@ from fowt_mdo.constants import MOORING_TYPES
 from fowt_mdo.physics import statics
 from fowt_mdo.physics.mooring import system as mooring
 
+from .derivatives import DirectionalFD
+
 
 def _declare(comp):
     comp.options.declare("num_designs", types=int, default=1, desc="designs per evaluation")
@@ -22,8 +24,11 @@ def _geometry_inputs(comp, n):
                    desc="angle between free surface and fairlead-anchor chord")
 
 
-class MooringZeroComp(om.ExplicitComponent):
+class MooringZeroComp(DirectionalFD, om.ExplicitComponent):
     """Zero offset: unstretched line length giving the pretension, and the vertical force F3."""
+
+    SHARED_INPUTS = ()
+    CONSTANT_OUTPUTS = ("failed",)
 
     def initialize(self):
         _declare(self)
@@ -50,8 +55,11 @@ class MooringZeroComp(om.ExplicitComponent):
         discrete_outputs["notes"] = list(res["reason"])
 
 
-class MooringOffsetComp(om.ExplicitComponent):
+class MooringOffsetComp(DirectionalFD, om.ExplicitComponent):
     """At the static offset: stiffness, static tensions, tension sensitivities, equilibrium check."""
+
+    SHARED_INPUTS = ("thrust", "moment")
+    CONSTANT_OUTPUTS = ("failed", "no_equilibrium")
 
     def initialize(self):
         _declare(self)

@@ -38,7 +38,6 @@ whose cards say what is missing.
 from __future__ import annotations
 
 import logging
-import warnings
 from datetime import UTC, datetime
 
 import numpy as np
@@ -91,13 +90,9 @@ def evaluate_cards(study, designs: pd.DataFrame) -> dict:
     n = len(designs)
     if n == 0:
         return {}
-    from openmdao.utils.om_warnings import DerivativesWarning
-
     prob = study.replace(pop_size=max(4, n), batch=True).build()
-    with warnings.catch_warnings():  # the physics declares no partials, nothing needs them
-        warnings.simplefilter("ignore", DerivativesWarning)
-        prob.setup(check=False)
-        prob.final_setup()
+    prob.setup(check=False)
+    prob.final_setup()
     study.set_fixed_inputs(prob)
     size = prob.driver.options["num_designs"]  # under mpirun: this rank's share of a batch
     angle = designs.get("line_angle_deg", pd.Series(np.nan, index=designs.index))
