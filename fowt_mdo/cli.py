@@ -29,7 +29,6 @@ import argparse
 import logging
 import runpy
 import sys
-import warnings
 from pathlib import Path
 
 from fowt_mdo.study import console
@@ -164,12 +163,8 @@ def _fail(err, code) -> int:
 
 
 def _run_checked(study, args) -> int:
-    from openmdao.utils.om_warnings import DerivativesWarning
-
     console.setup_logging()
     console.LOG_FILE.clear()
-    # the physics components declare no partials; a gradient-free driver needs none
-    warnings.filterwarnings("ignore", category=DerivativesWarning)
     try:
         return _dispatch(study, args)
     except UsageError as err:
@@ -194,8 +189,6 @@ def _dispatch(study, args) -> int:
     if not isinstance(study, Study):  # a ThesisStudy (problems/thesis_study.py)
         mode = "thesis study"
         _not_under_mpirun("the thesis study (it starts its own worker processes)")
-    elif args.sweep:
-        _not_under_mpirun("--sweep (it batches the grid in one process)")
     _check_options(mode, args)
     if args.explorer:
         _explorer_alone(args)

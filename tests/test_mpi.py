@@ -6,6 +6,7 @@ core and ``--bind-to none`` lets the kernel place them on a shared machine.
 """
 
 import importlib.util
+import json
 import os
 import shutil
 import subprocess
@@ -114,14 +115,55 @@ def test_split_and_gathered_populations_record_as_one_process(tmp_path, monkeypa
 
 
 @needs_mpi
-def test_sweep_under_mpirun_is_refused_in_one_line(tmp_path):
-    """A sweep does not spread over ranks: instead of every rank running it into the same
-    folder, rank 0 says so once and every rank exits 2, writing nothing."""
+def test_sweep_over_two_ranks_gives_the_single_process_sweep(tmp_path):
+    """``mpirun -n 2 run_problem X --sweep``: the batches spread over both ranks (rank 1
+    evaluated some of them), and the record holds the single process's cases, every input
+    and output by case id to 1e-12, with the same counts in ``summary.json`` (timings and
+    batch bookkeeping aside) and the same files; rank 0 alone printed."""
+    script = real_runs.write_script(tmp_path)
+    radii = ",".join(str(r) for r in range(6, 21))
+    args = ["--sweep", "--radii", radii, "--volumes", "60"]
+    one_dir, two_dir = tmp_path / "one", tmp_path / "two"
+    env = {key: value for key, value in os.environ.items() if key != "OPENMDAO_USE_MPI"}
+    one = subprocess.run([str(RUN_PROBLEM), str(script), *args, "--run-dir", str(one_dir)],
+                         capture_output=True, text=True, timeout=300, check=False, env=env)
+    assert one.returncode == 0, one.stderr
+    proc = _mpirun(script, *args, "--run-dir", two_dir)
+    assert proc.returncode == 0, proc.stderr
+    a, b = read_run(one_dir / "record.h5"), read_run(two_dir / "record.h5")
+    assert len(a.cases) == len(b.cases) == 900 and len(b.generations) == 4
+    (ca, _, pa), (cb, _, pb) = real_runs.comparable(a), real_runs.comparable(b)  # no wall times
+    pd.testing.assert_index_equal(ca.index, cb.index)
+    for column in ca.columns:
+        x, y = ca[column], cb[column]
+        if x.dtype.kind == "f":
+            np.testing.assert_allclose(y.to_numpy(), x.to_numpy(), rtol=1e-12, atol=0,
+                                       err_msg=column)
+        else:
+            assert x.equals(y), column
+    pd.testing.assert_frame_equal(pa, pb)
+    s1, s2 = (json.loads((d / "summary.json").read_text()) for d in (one_dir, two_dir))
+    for s in (s1, s2):
+        s.pop("seconds")
+    assert s1 == s2
+    log = (two_dir / "run.log").read_text()
+    assert "rank 1 evaluated cases" in log
+    assert proc.stdout.count("sweep: 900 designs") == 1  # printed by rank 0 only
+    assert sorted(p.name for p in two_dir.iterdir()) == sorted(p.name for p in one_dir.iterdir())
+
+
+@needs_mpi
+def test_a_sweep_refused_on_rank_0_releases_the_workers(tmp_path):
+    """A sweep into a folder that already holds one: rank 0 refuses in one line (exit 2)
+    before anything runs, rank 1 is released instead of waiting, nothing is written."""
     script = real_runs.write_script(tmp_path)
     run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "record.h5").write_bytes(b"not touched")
     proc = _mpirun(script, "--sweep", "--radii", "10", "--volumes", "1", "--run-dir", run_dir,
                    timeout=120)
     assert proc.returncode == 2
     errors = [ln for ln in proc.stderr.splitlines() if "error:" in ln]
-    assert len(errors) == 1 and "--sweep" in errors[0] and "mpirun" in errors[0], proc.stderr
-    assert "Traceback" not in proc.stderr and not run_dir.exists()
+    assert len(errors) == 1 and "already holds a sweep" in errors[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert (run_dir / "record.h5").read_bytes() == b"not touched"

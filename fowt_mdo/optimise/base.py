@@ -109,6 +109,9 @@ class ModelRun:
         ``''``, or the exception the run raised (``"Type: message"``).
     seconds : float
         Wall time of the run divided by its number of designs [s].
+    extras : dict
+        What the run listeners returned for it, by the listener's ``key`` (travels with the
+        run from a worker rank to rank 0, :meth:`BatchedDriver.add_run_listener`).
     """
 
     ids: np.ndarray
@@ -116,6 +119,7 @@ class ModelRun:
     responses: dict | None
     error: str = ""
     seconds: float = 0.0
+    extras: dict = field(default_factory=dict)
 
 
 class Stopwatch:
@@ -182,7 +186,9 @@ class BatchedDriver(Driver):
 
         The model holds that run's outputs at that moment: its first ``len(case_ids)``
         rows are those designs, the rest padding. (A listener may re-run a downstream
-        component, e.g. the criteria under another option, and must restore it.)
+        component, e.g. the criteria under another option, and must restore it.) What it
+        returns, if not None, is kept in the run's ``extras`` under the listener's ``key``
+        attribute, so that a run made on a worker rank carries it to rank 0.
         """
         self._run_listeners.append(listener)
 
@@ -263,7 +269,9 @@ class BatchedDriver(Driver):
         run = ModelRun(np.asarray(ids), desvars, responses, ctx.error, ctx.eval_seconds)
         if responses is not None:
             for listener in self._run_listeners:
-                listener(ctx.case_ids)
+                value = listener(ctx.case_ids)
+                if value is not None:
+                    run.extras[getattr(listener, "key", type(listener).__name__)] = value
         return run
 
     def _response_values(self, n) -> dict:

@@ -1,4 +1,4 @@
-"""MPI scale-out of :class:`fowt_mdo.optimise.nsga2.NSGA2Driver`: each population over N ranks.
+"""MPI scale-out of the batched drivers: NSGA-II's populations and a sweep's batches over N ranks.
 
 ``mpirun -n N run_problem problems/X.py`` starts N copies of the same run. Each rank sets
 its own model up on ``MPI.COMM_SELF`` (:func:`model_comm`; OpenMDAO does not distribute the
@@ -16,7 +16,14 @@ ask/tell, holds the run-folder lock, records, commits the HDF5 record and prints
 
 A design's figures do not depend on which designs share its batch, so the populations, the
 record and the Pareto set are those of the single-process run with the same seed, bit for
-bit. Without mpi4py, outside ``mpirun`` or with one rank, nothing here is used (OpenMDAO's
+bit.
+
+A sweep (:class:`fowt_mdo.optimise.sweep.SweepDriver`, ``mpirun -n N run_problem X
+--sweep``) has no population to wait for: its batches, of the same fixed boundaries as in
+one process, are handed out as ranks free up (:meth:`Ranks.evaluate_batches`: up to
+:data:`AHEAD` queued on each worker, rank 0 evaluating the next one itself meanwhile), so a
+slow rank does not hold the others, and rank 0 records them in batch order: the record is
+the single process's. Without mpi4py, outside ``mpirun`` or with one rank, nothing here is used (OpenMDAO's
 :data:`openmdao.utils.mpi.MPI` is ``None``).
 
 Idle ranks wait by probing every 0.2 ms instead of spinning in a blocking receive, so that
@@ -37,6 +44,8 @@ logger = logging.getLogger(__name__)
 
 _TASK, _RESULT = 7101, 7102  # message tags
 _POLL_SECONDS = 2e-4
+#: a sweep's batches queued on each worker rank at once (one running, one waiting)
+AHEAD = 2
 _RANKS = None
 
 
@@ -121,6 +130,56 @@ class Ranks:
                              generation, rank, ids[parts[rank][0]], ids[parts[rank][-1]], cpu)
         return runs
 
+    def evaluate_batches(self, driver, x, ids, batches, done) -> None:
+        """Evaluate the row slices ``batches`` of ``x`` over all ranks as they free up;
+        ``done(k, runs, remote)`` for every batch ``k`` in order (``remote``: made on a
+        worker rank, its run listeners' results in the runs' ``extras``)."""
+        comm = self.comm
+        todo = list(range(len(batches)))[::-1]           # pop(): the lowest batch left
+        queued = {rank: [] for rank in range(1, comm.size)}
+        results, nxt, sending = {}, 0, []
+
+        def hand_out(rank):
+            # non-blocking: a task queued behind a running one is only received when that
+            # one's result has been sent, and a blocking send of it here would wait for
+            # that while the worker waits for this rank to take the result (deadlock)
+            k = todo.pop()
+            sending.append(comm.isend((x[batches[k]], ids[batches[k]], k + 1), dest=rank,
+                                      tag=_TASK))
+            queued[rank].append(k)
+
+        while nxt < len(batches):
+            moved = False
+            for rank, waiting in queued.items():
+                while waiting and comm.iprobe(source=rank, tag=_RESULT):
+                    status, payload, cpu = comm.recv(source=rank, tag=_RESULT)
+                    if status != "ok":
+                        raise RuntimeError(f"MPI rank {rank} failed: {payload}")
+                    k = waiting.pop(0)
+                    results[k] = (payload, True)
+                    logger.debug("batch %d: rank %d evaluated cases %d-%d in %.3f s CPU", k + 1,
+                                 rank, ids[batches[k]][0], ids[batches[k]][-1], cpu)
+                    if todo:
+                        hand_out(rank)
+                    moved = True
+            while nxt in results:
+                runs, remote = results.pop(nxt)
+                done(nxt, runs, remote)
+                nxt, moved = nxt + 1, True
+            if todo:            # rank 0 takes the next batch, the workers' queues topped up
+                k = todo.pop()
+                for rank, waiting in queued.items():
+                    while len(waiting) < AHEAD and todo:
+                        hand_out(rank)
+                driver.case_context.generation = k + 1
+                results[k] = (driver.evaluate_rows(x[batches[k]], ids[batches[k]],
+                                                   record=False), False)
+            elif not moved:
+                time.sleep(_POLL_SECONDS)
+            sending = [req for req in sending if not req.test()[0]]
+        for req in sending:
+            req.wait()
+
     def release(self) -> None:
         """Tell the workers to stop (once; later populations are evaluated on rank 0)."""
         if self.active:
@@ -134,7 +193,7 @@ def ranks_for(driver):
 
     Parameters
     ----------
-    driver : fowt_mdo.optimise.nsga2.NSGA2Driver
+    driver : fowt_mdo.optimise.base.BatchedDriver
         The driver about to run (its problem must live on ``MPI.COMM_SELF``).
 
     Returns
@@ -146,7 +205,7 @@ def ranks_for(driver):
     if comm is None or comm.rank != 0:
         return None
     if driver._problem().comm.size > 1:
-        raise RuntimeError(f"{driver.msginfo}: under mpirun NSGA2Driver spreads the populations "
+        raise RuntimeError(f"{driver.msginfo}: under mpirun the driver spreads its designs "
                            "over the ranks itself; set the problem up on MPI.COMM_SELF "
                            "(Study.build does)")
     if _RANKS is None:
@@ -154,13 +213,26 @@ def ranks_for(driver):
     return _RANKS
 
 
+def release_workers() -> None:
+    """Rank 0: tell the workers to stop now, whether or not a driver took charge of them
+    (a rank 0 that refuses to run before its driver is set up must not leave them
+    waiting); nothing elsewhere. Idempotent."""
+    global _RANKS
+    comm = world()
+    if comm is None or comm.rank != 0:
+        return
+    if _RANKS is None:
+        _RANKS = Ranks(comm)
+    _RANKS.release()
+
+
 def serve(driver) -> None:
     """Worker rank: evaluate rank 0's designs until it says stop.
 
     Parameters
     ----------
-    driver : fowt_mdo.optimise.nsga2.NSGA2Driver
-        This rank's driver, its layout made (``NSGA2Driver.run`` calls this).
+    driver : fowt_mdo.optimise.base.BatchedDriver
+        This rank's driver, its layout made (its ``run`` calls this).
     """
     comm = world()
     logger.debug("rank %d of %d: serving evaluations", comm.rank, comm.size)

@@ -20,12 +20,17 @@ hold their declared bounds (:func:`fowt_mdo.recorders.schema.bounds_violated`, t
 default test); the non-dominated set among the acceptable designs is
 :func:`fowt_mdo.optimise.pareto.non_dominated`.
 A design whose model run raises is recorded with its error, not acceptable.
+
+Under ``mpirun -n N`` the batches go to the ranks as they free up and rank 0 records them in
+batch order (:meth:`fowt_mdo.optimise.mpi.Ranks.evaluate_batches`); run listeners run on the
+rank that made the run, and what they return reaches rank 0's listeners' ``absorb(run)``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from fowt_mdo.optimise import mpi as driver_mpi
 from fowt_mdo.optimise.base import BatchedDriver, GenerationReport, Stopwatch
 from fowt_mdo.optimise.pareto import non_dominated
 from fowt_mdo.recorders.schema import bounds_violated
@@ -48,6 +53,12 @@ class SweepDriver(BatchedDriver):
         self.acceptable = np.zeros(0, bool)
         self.pareto_ids = np.zeros(0, np.int64)
         self._designs = None
+        self._ranks = None
+
+    def _setup_driver(self, problem):
+        """OpenMDAO's set-up; under mpirun, rank 0 also takes charge of the workers now."""
+        super()._setup_driver(problem)
+        self._ranks = driver_mpi.ranks_for(self)
 
     def _declare_options(self):
         super()._declare_options()
@@ -73,18 +84,40 @@ class SweepDriver(BatchedDriver):
     def run(self):
         """Evaluate every design; return True when none is acceptable (OpenMDAO convention)."""
         x = self._design_rows()
+        if driver_mpi.is_worker():  # under mpirun, ranks > 0 evaluate rank 0's batches
+            driver_mpi.serve(self)
+            return False
         n, nb = self.n_designs, self.options["num_designs"]
         self.objectives = np.full((n, self.layout.width("f")), np.nan)
         self.acceptable = np.zeros(n, bool)
         batches = [slice(s, min(s + nb, n)) for s in range(0, n, nb)]
         ids = np.arange(n, dtype=np.int64)
         clock = Stopwatch()
-        for k, rows in enumerate(batches, start=1):
-            self.case_context.generation = k
-            for run in self.evaluate_rows(x[rows], ids[rows]):
+        if self._ranks is None:
+            for k, rows in enumerate(batches, start=1):
+                self.case_context.generation = k
+                for run in self.evaluate_rows(x[rows], ids[rows]):
+                    if run.responses is not None:
+                        self._keep(run)
+                self._notify(self._report(k, len(batches), rows.stop, clock))
+            return not self.acceptable.any()
+
+        def done(k, runs, remote):
+            self.case_context.generation = k + 1
+            for run in runs:
+                self.record_run(run)
+                if remote:
+                    for listener in self._run_listeners:
+                        if hasattr(listener, "absorb"):
+                            listener.absorb(run)
                 if run.responses is not None:
                     self._keep(run)
-            self._notify(self._report(k, len(batches), rows.stop, clock))
+            self._notify(self._report(k + 1, len(batches), batches[k].stop, clock))
+
+        try:
+            self._ranks.evaluate_batches(self, x, ids, batches, done)
+        finally:
+            self._ranks.release()
         return not self.acceptable.any()
 
     def _design_rows(self) -> np.ndarray:

@@ -229,23 +229,33 @@ def locked_and_logged(run_dir: Path):
 def sweep(study, run_dir=None, *, radii=None, n_volumes=None) -> int:
     """The thesis's full-factorial grid of ``study``'s class, depth and sea state into
     ``run_dir`` (default ``runs/<name>_sweep/``), restricted to ``radii`` and ``n_volumes``
-    volumes per radius if given (:func:`fowt_mdo.study.sweep.run_sweep`)."""
+    volumes per radius if given (:func:`fowt_mdo.study.sweep.run_sweep`). Under ``mpirun
+    -n N`` the batches spread over the ranks (:class:`fowt_mdo.optimise.sweep.SweepDriver`):
+    rank 0 does all of this, the others only evaluate (:func:`fowt_mdo.study.sweep.serve_sweep`)."""
+    from fowt_mdo.optimise import mpi
     from fowt_mdo.recorders import read_run
     from fowt_mdo.study.grid import N_VOLUMES
     from fowt_mdo.study.report import format_table, report_table
     from fowt_mdo.study.sweep import RECORD as SWEEP_RECORD
-    from fowt_mdo.study.sweep import run_sweep, summary_line
+    from fowt_mdo.study.sweep import run_sweep, serve_sweep, summary_line
 
+    n_volumes = N_VOLUMES if n_volumes is None else n_volumes
+    if mpi.is_worker():  # mpirun ranks > 0 evaluate rank 0's batches, write nothing
+        serve_sweep(study, radii=radii, n_volumes=n_volumes)
+        return 0
     run_dir = Path("runs") / f"{study.name}_sweep" if run_dir is None else Path(run_dir)
-    if (run_dir / SWEEP_RECORD).exists():
-        raise UsageError(f"{run_dir / SWEEP_RECORD} already holds a sweep; choose another "
-                         "--run-dir")
-    prepare_folder(run_dir)
-    with locked_and_logged(run_dir):
-        summary = run_sweep(study, run_dir, radii=radii, listener=_sweep_progress,
-                            n_volumes=N_VOLUMES if n_volumes is None else n_volumes)
-        page = _explorer_step(study, run_dir / SWEEP_RECORD, run_dir,
-                              "--sweep --explorer writes the page (without its cards)")
+    try:
+        if (run_dir / SWEEP_RECORD).exists():
+            raise UsageError(f"{run_dir / SWEEP_RECORD} already holds a sweep; choose another "
+                             "--run-dir")
+        prepare_folder(run_dir)
+        with locked_and_logged(run_dir):
+            summary = run_sweep(study, run_dir, radii=radii, listener=_sweep_progress,
+                                n_volumes=n_volumes)
+            page = _explorer_step(study, run_dir / SWEEP_RECORD, run_dir,
+                                  "--sweep --explorer writes the page (without its cards)")
+    finally:
+        mpi.release_workers()  # a refusal before the sweep ran must not leave them waiting
     print(summary_line(summary))
     print(format_table(report_table(read_run(run_dir / SWEEP_RECORD).pareto)))
     print(f"record, summary.json, pareto.csv{page} and plots in {run_dir}")

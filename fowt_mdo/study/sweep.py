@@ -27,7 +27,6 @@ from __future__ import annotations
 import json
 import logging
 import time
-import warnings
 from pathlib import Path
 
 import pandas as pd
@@ -65,10 +64,13 @@ def sweep_problem(study, grid: pd.DataFrame, *, batch_size: int = BATCH_SIZE):
     -------
     openmdao.api.Problem
     """
+    from fowt_mdo.optimise import mpi as driver_mpi
     from fowt_mdo.optimise.sweep import SweepDriver
 
     nb = max(4, min(int(batch_size), len(grid)))
-    prob = study.replace(pop_size=nb, batch=True).build()
+    # Study.build gives each of N MPI ranks a model of a population's N-th share; a sweep's
+    # rank evaluates whole batches (SweepDriver under MPI), so ask for N batches' worth
+    prob = study.replace(pop_size=nb * driver_mpi.world_size(), batch=True).build()
     prob.driver = SweepDriver(num_designs=nb, description=f"full-factorial sweep of "
                               f"{len(grid)} designs ({study.mooring})")
     prob.driver.set_designs({"radius": grid["radius_m"].to_numpy(float),
@@ -82,14 +84,28 @@ class ConventionTap:
 
     A run listener of :class:`SweepDriver`: runs the model's ``merit`` component again
     with ``stability_convention`` switched, keeps margins-based acceptability and reasons,
-    and restores the component.
+    and restores the component; returns them too, so that a run made on another MPI rank
+    brings them to rank 0's tap (:meth:`absorb`).
     """
+
+    key = "convention_tap"
 
     def __init__(self, prob, convention: str):
         self.prob, self.convention = prob, convention
         self.case_ids, self.acceptable, self.reasons = [], [], []
 
-    def __call__(self, case_ids) -> None:
+    def absorb(self, run) -> None:
+        """Take what the tap of the rank that made ``run`` found for its designs."""
+        value = run.extras.get(self.key)
+        if value is not None:
+            self._add(run.ids, *value)
+
+    def _add(self, case_ids, acceptable, reasons) -> None:
+        self.case_ids.extend(int(i) for i in case_ids)
+        self.acceptable.extend(bool(v) for v in acceptable)
+        self.reasons.extend(reasons)
+
+    def __call__(self, case_ids):
         from fowt_mdo.study.spec import FLAGS, MARGINS, classify
 
         merit = self.prob.model.merit
@@ -104,9 +120,9 @@ class ConventionTap:
             merit.options["stability_convention"] = own
             merit.run_solve_nonlinear()
         ok, reasons = classify(values)
-        self.case_ids.extend(int(i) for i in case_ids)
-        self.acceptable.extend(bool(v) for v in ok)
-        self.reasons.extend(reasons)
+        value = ([bool(v) for v in ok], list(reasons))
+        self._add(case_ids, *value)
+        return value
 
     def table(self) -> pd.DataFrame:
         """``case_id`` index; ``acceptable`` and ``reason`` under :attr:`convention`."""
@@ -134,28 +150,52 @@ def evaluate_grid(study, grid, record, *, batch_size=BATCH_SIZE, listener=None) 
     pandas.DataFrame
         :meth:`ConventionTap.table` of the other stability convention.
     """
-    prob = sweep_problem(study, grid, batch_size=batch_size)
-    prob.driver.add_recorder(study.recorder(record))
-    prob.setup()
-    study.set_fixed_inputs(prob)
-    other = next(c for c in CONVENTIONS if c != convention_of(study))
-    tap = ConventionTap(prob, other)
-    prob.driver.add_run_listener(tap)
+    prob, tap = _set_up(study, grid, batch_size, study.recorder(record))
     if listener is not None:
         prob.driver.add_generation_listener(listener)
     run_driver_quietly(prob)
     return tap.table()
 
 
-def run_driver_quietly(prob) -> None:
-    """``prob.run_driver()`` without OpenMDAO's no-partials warning (the physics declares no
-    partials and no driver here needs them), then ``prob.cleanup()`` whatever happened."""
-    from openmdao.utils.om_warnings import DerivativesWarning
+def _set_up(study, grid, batch_size, recorder=None):
+    """The sweep's problem, set up, with its :class:`ConventionTap` (and ``recorder``)."""
+    prob = sweep_problem(study, grid, batch_size=batch_size)
+    if recorder is not None:
+        prob.driver.add_recorder(recorder)
+    prob.setup()
+    study.set_fixed_inputs(prob)
+    other = next(c for c in CONVENTIONS if c != convention_of(study))
+    tap = ConventionTap(prob, other)
+    prob.driver.add_run_listener(tap)
+    return prob, tap
 
+
+def serve_sweep(study, *, radii=None, n_volumes: int = N_VOLUMES,
+                batch_size: int = BATCH_SIZE) -> None:
+    """A worker rank's part of ``mpirun -n N run_problem X --sweep``: the problem of rank
+    0's :func:`run_sweep` (same grid, same batch size), no recorder, evaluating the batches
+    rank 0 hands out (:class:`SweepDriver` under MPI) until it says stop; writes nothing."""
+    grid, batch_size = sweep_grid(study, radii=radii, n_volumes=n_volumes, batch_size=batch_size)
+    prob, _ = _set_up(study, grid, batch_size)
+    run_driver_quietly(prob)
+
+
+def sweep_grid(study, *, radii=None, n_volumes: int = N_VOLUMES, batch_size: int = BATCH_SIZE):
+    """The thesis grid of ``study`` and the batch size rounded down to whole hulls (a
+    multiple of the class's pretension levels, whose levels then share one hydrodynamic
+    solve): ``(grid, batch_size)``."""
+    grid = thesis_grid(study.mooring, water_depth=study.water_depth, hs=study.hs, radii=radii,
+                       n_volumes=n_volumes)
+    levels = int(grid["level"].nunique())
+    if batch_size >= levels:
+        batch_size = levels * (batch_size // levels)
+    return grid, batch_size
+
+
+def run_driver_quietly(prob) -> None:
+    """``prob.run_driver()``, then ``prob.cleanup()`` whatever happened."""
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", DerivativesWarning)
-            prob.run_driver()
+        prob.run_driver()
     finally:
         prob.cleanup()
 
@@ -188,11 +228,8 @@ def run_sweep(study, run_dir, *, radii=None, n_volumes: int = N_VOLUMES,
     if record.exists():
         raise FileExistsError(f"{record} already holds a run; choose another run folder")
     run_dir.mkdir(parents=True, exist_ok=True)
-    grid = thesis_grid(study.mooring, water_depth=study.water_depth, hs=study.hs, radii=radii,
-                       n_volumes=n_volumes)
+    grid, batch_size = sweep_grid(study, radii=radii, n_volumes=n_volumes, batch_size=batch_size)
     levels = int(grid["level"].nunique())
-    if batch_size >= levels:  # whole hulls per batch: their levels share one hydro solve
-        batch_size = levels * (batch_size // levels)
     t0 = time.perf_counter()
     other = evaluate_grid(study, grid, record, batch_size=batch_size, listener=listener)
     seconds = time.perf_counter() - t0
