@@ -5,7 +5,7 @@ Every ``import`` and ``from ... import`` of the product's modules (``fowt_mdo/``
 ``fowt_mdo.recorders``) is read from the source, function-level imports included, and
 checked against the layers, top to bottom::
 
-    cli  ->  study  ->  optimise  ->  components, recorders  ->  physics  ->  constants, data
+    cli  ->  study  ->  optimise  ->  components, recorders  ->  timedomain  ->  physics  ->  constants, data
 
 A module may import its own layer and any layer below it; ``optimise`` may not import
 ``components`` (it gets the model from the study), ``recorders`` know nothing of
@@ -23,8 +23,9 @@ REPO = Path(__file__).resolve().parents[1]
 SOURCES = {"fowt_mdo": REPO / "fowt_mdo", "fowt_mdo.components": REPO / "components",
            "fowt_mdo.recorders": REPO / "recorders"}
 #: layer of each top-level part of the package: a module may import parts of its rank or lower
-RANK = {"fowt_mdo.cli": 5, "fowt_mdo.study": 4, "fowt_mdo.optimise": 3,
-        "fowt_mdo.components": 2, "fowt_mdo.recorders": 2, "fowt_mdo.physics": 1,
+RANK = {"fowt_mdo.cli": 6, "fowt_mdo.study": 5, "fowt_mdo.optimise": 4,
+        "fowt_mdo.components": 3, "fowt_mdo.recorders": 3, "fowt_mdo.timedomain": 2,
+        "fowt_mdo.physics": 1,
         "fowt_mdo.constants": 0, "fowt_mdo.data": 0, "fowt_mdo": 0}
 #: imports forbidden although the ranks would allow them: (importer part, imported part)
 FORBIDDEN = {("fowt_mdo.optimise", "fowt_mdo.components"),

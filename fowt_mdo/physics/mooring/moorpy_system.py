@@ -22,7 +22,7 @@ from moorpy import Body, System
 
 from fowt_mdo.constants import LINES_PER_GROUP, RHO_WATER, G
 from fowt_mdo.physics.mooring.lines import line_type, quiet_moorpy
-from fowt_mdo.physics.mooring.system import _AZ, _anchor_radius, _batch, _layout
+from fowt_mdo.physics.mooring.system import _AZ, _anchor_radius, _batch, layout
 
 logger = logging.getLogger(__name__)
 
@@ -70,7 +70,7 @@ def build_system(kind, *, radius, draft, depth, angle_deg, line_length, f3=0.0,
     body = _LinearHydrostaticBody(ms, np.zeros((6, 6)) if c_hydro is None else c_hydro, f3,
                                   np.zeros(6) if external_force is None else external_force)
     ms.bodyList.append(body)
-    fair, anchor = _layout(radius, draft, depth,
+    fair, anchor = layout(radius, draft, depth,
                            _anchor_radius(kind, radius, draft, depth, angle_deg))
     for g in range(len(_AZ)):
         for _ in range(LINES_PER_GROUP):

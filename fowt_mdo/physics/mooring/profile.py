@@ -4,7 +4,7 @@ What the Pareto explorer's hull-and-mooring sketch draws (:mod:`fowt_mdo.study.e
 records them, the page only plots them). Nothing is solved or derived anew here:
 
 - the geometry (fairleads on the keel rim, anchors on the seabed, the rigid-body rotation)
-  is that of :mod:`.system` (its ``_layout`` and ``_anchor_radius``);
+  is that of :mod:`.system` (its ``layout`` and ``_anchor_radius``);
 - each line's fairlead tensions ``(H, V)`` come from the catenary the model uses,
   :func:`.catenary.solve`;
 - the part of a line from its anchor to the unstretched arc length ``s`` is itself a
@@ -29,7 +29,7 @@ from fowt_mdo.constants import LEEWARD_GROUP, WINDWARD_GROUP
 from fowt_mdo.physics.mooring import catenary
 from fowt_mdo.physics.mooring import catenary_kernel as ck
 from fowt_mdo.physics.mooring.lines import line_type
-from fowt_mdo.physics.mooring.system import _anchor_radius, _layout
+from fowt_mdo.physics.mooring.system import _anchor_radius, layout
 from fowt_mdo.physics.rigid_body import rotation_matrix
 
 #: nodes per line (anchor to fairlead, equal steps of unstretched length)
@@ -73,7 +73,7 @@ def line_shapes(kind: str, *, radius, draft, depth, angle_deg, line_length, offs
     r, d, h, a, length = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, float)) for v in
                                                (radius, draft, depth, angle_deg, line_length)))
     xi = np.broadcast_to(xi, (r.size, 6))
-    fair, anchor = _layout(r, d, h, _anchor_radius(kind, r, d, h, a))
+    fair, anchor = layout(r, d, h, _anchor_radius(kind, r, d, h, a))
     groups = list(groups)
     arm = np.einsum("nij,ngj->ngi", rotation_matrix(xi[:, 3], xi[:, 4], xi[:, 5]),
                     fair[:, groups])

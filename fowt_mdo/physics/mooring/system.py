@@ -133,7 +133,7 @@ def _anchor_radius(kind, radius, draft, depth, angle_deg) -> np.ndarray:
     return np.where(vertical, radius, radius + (depth - draft) / tan)
 
 
-def _layout(radius, draft, depth, anchor_radius):
+def layout(radius, draft, depth, anchor_radius):
     """Fairleads in the body frame and anchors in the global frame, both (..., 4, 3) [m]."""
     c, s = np.cos(_AZ), np.sin(_AZ)
     r, ra = np.asarray(radius, float)[..., None], np.asarray(anchor_radius, float)[..., None]
@@ -259,7 +259,7 @@ def _offset_lines(kind, lt, xi, geo, line_solver):
     Returns the arrays of :func:`at_offset` for these designs (``group_sensitivity``
     (m, 4, 6) in place of the windward/leeward pair) and a reason per design.
     """
-    fair, anchor = _layout(geo["radius"], geo["draft"], geo["depth"],
+    fair, anchor = layout(geo["radius"], geo["draft"], geo["depth"],
                            _anchor_radius(kind, geo["radius"], geo["draft"], geo["depth"],
                                           geo["angle_deg"]))
     rot = rotation_matrix(xi[:, 3], xi[:, 4], xi[:, 5])
