@@ -150,3 +150,21 @@ def test_the_checker_sees_function_level_and_relative_imports(tmp_path):
              "fowt_mdo.physics.dynamics": src, "fowt_mdo.study": src, "fowt_mdo.physics": src}
     found = imports_of("fowt_mdo.physics.waves", src, known)
     assert found == {"fowt_mdo.study.spec", "fowt_mdo.physics.dynamics"}
+
+
+def test_every_package_is_installed():
+    """Every product package (a folder with ``__init__.py`` under ``fowt_mdo/``,
+    ``components/``, ``recorders/``) is in ``pyproject.toml``'s package list: a missing one
+    works in an editable checkout and fails a fresh ``pip install .`` (it happened to
+    ``fowt_mdo.timedomain``)."""
+    import tomllib
+
+    repo = Path(__file__).resolve().parents[1]
+    config = tomllib.loads((repo / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(config["packages"])
+    dirs = {"fowt_mdo.components": repo / "components", "fowt_mdo.recorders": repo / "recorders"}
+    found = {name for name, path in dirs.items() if (path / "__init__.py").exists()}
+    for init in (repo / "fowt_mdo").rglob("__init__.py"):
+        rel = init.parent.relative_to(repo)
+        found.add(".".join(rel.parts))
+    assert found <= listed, f"not in pyproject.toml's packages: {sorted(found - listed)}"
