@@ -19,7 +19,12 @@ the rotor's damping and mean thrust from the rotor table (the frequency domain's
   (``F_moor + T e - C_hs x = -(C_hs + K)(x - x_s)``), or ``"moordyn"``
   (:mod:`.moordyn_lines`) plus the net buoyancy ``F3`` of the ballast balance, coupled
   every step: MoorDyn's force at the step's start corrected inside the step by the linear
-  stiffness, ``F_md(t_n) - K (x - x_n)`` (so the stiff part of the mooring is not lagged).
+  stiffness, ``F_md(t_n) - K (x - x_n)`` (so the stiff part of the mooring is not lagged);
+  MoorDyn is then stepped to ``t_n+1`` with the fairleads' kinematics at ``t_n`` (it moves
+  them by position + velocity x time from what it is given: giving it the step's end made
+  its force lead by one step, a numerical damping ``~ w dt / 2``, 0.05 of critical in a
+  TLP's heave at dt = 0.05 s; with the start's, the free decays' damping no longer depends
+  on dt, benchmarks/results_timedomain.md).
 
 Fixed-step RK4 on the time grid of the wave record (the forcing at the half steps); a
 step that leaves finite values or :data:`DIVERGED_MOTION` raises :class:`Diverged`
@@ -279,11 +284,14 @@ def _with_moordyn(design, y, n, dt, forcing, minv, memory, drag_terms, limit, mo
         for step in range(n):
             tension[step] = ten[[WINDWARD_GROUP, LEEWARD_GROUP]]
             fconst = ext + load + k_lin @ y[:3]
+            start = y[:6].copy()
             bad = _integrate(y, step, 1, dt, *forcing, minv, stiff, fconst, design.rotor_damping,
                              *memory, cq, zq, ck, limit, motion, accel)
             if bad >= 0:
                 return bad, tension
-            load, ten = md.step(y[:3], y[3:6], step * dt, dt)
+            # MoorDyn moves the fairleads from the kinematics it is given at the step's start
+            # (position + velocity x time): the start's, not the end's (which led by a step)
+            load, ten = md.step(start[:3], start[3:6], step * dt, dt)
     return -1, tension
 
 
