@@ -58,7 +58,7 @@ Truncation and convergence
 - Frequencies: every grid frequency by default; optionally nodes, from which each
   order's gap factor ``psi_m / psi_m^MF`` (1 for a bottom-mounted cylinder) and the
   radiated elevations are interpolated locally (4-point Lagrange) and the MacCamy-Fuchs
-  terms evaluated exactly at every frequency (:func:`.wall_kernels.assemble`): the
+  terms evaluated exactly at every frequency (:func:`.wall_orders.assemble`): the
   creeping-wave ripples of ``|eta|`` (large deep hulls, 0.6-1 rad/s) are in the exact part.
   ``n_nodes`` equally spaced nodes: 27 of 80 err by 1e-2 of the incident amplitude, 3 % of
   the radiated (results_wall.md). ``n_nodes="band"`` (:func:`band_nodes`, what the model
@@ -91,7 +91,15 @@ import numpy as np
 from scipy import special
 
 from fowt_mdo.constants import RHO_WATER, G
-from fowt_mdo.physics.hydrodynamics import bessel_batch, edge, eigen, series, wall_kernels, wall_tail
+from fowt_mdo.physics.hydrodynamics import (
+    bessel_batch,
+    edge,
+    eigen,
+    series,
+    wall_kernels,
+    wall_orders,
+    wall_tail,
+)
 from fowt_mdo.physics.waves import dispersion_root
 
 logger = logging.getLogger(__name__)
@@ -177,7 +185,7 @@ def _orders(ka, m_hi=None):
     hm = np.empty(ka.shape + (m_hi + 1,), complex)
     hp = np.empty_like(hm)
     top = np.empty(ka.shape, np.int64)
-    wall_kernels.hankel_orders(ka, special.j0(ka) - 1j * special.y0(ka),
+    wall_orders.hankel_orders(ka, special.j0(ka) - 1j * special.y0(ka),
                                special.j1(ka) - 1j * special.y1(ka), M_TOL, hm, hp, top)
     return hm, hp, top
 
@@ -354,7 +362,7 @@ def wall_elevation(radius, draft, depth, omega, *, rho=RHO_WATER, g=G, n_modes=N
             h0 = special.j0(ka) - 1j * special.y0(ka)
             h1 = special.j1(ka) - 1j * special.y1(ka)
             out = np.empty(ka.shape, complex)
-            wall_kernels.assemble(ka, h0, h1, idx, wt, np.ascontiguousarray(ratio), M_TOL, out)
+            wall_orders.assemble(ka, h0, h1, idx, wt, np.ascontiguousarray(ratio), M_TOL, out)
             eta_wave[sel] = out
     rad *= (nu[:, None] * np.array([1.0, -1.0, -1.0]))[None]       # heave, surge, pitch
     if not direct:
