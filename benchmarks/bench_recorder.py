@@ -1,8 +1,21 @@
-"""Recorder cost per case: the HDF5 recorder against OpenMDAO's SqliteRecorder.
+"""Recorder cost per case: the HDF5 recorder against OpenMDAO's SqliteRecorder; commit
+cost against the record's size.
 
 ::
 
     python benchmarks/bench_recorder.py [--repeats 3] [--pop-size 40] [--generations 4]
+    python benchmarks/bench_recorder.py --commits [--cases 1000000] [--population 1000]
+
+``--commits`` records a synthetic run of ``--cases`` evaluations, ``--population`` a
+generation, of the real model's schema (``tests/test_record_large.py``: its variables,
+units, bounds and columns; values from a seeded generator, a 1 MB checkpoint per generation
+as pymoo's NSGA-II pickles at population 1000) through :class:`HDF5Recorder`, writing in the
+driver's thread (``background=False``) so that every commit is timed alone. It prints the
+commit time at 10^4, 10^5 and 10^6 recorded cases (medians of the 10 commits that follow
+each mark), the copy-on-write commit of format 1 (:func:`fowt_mdo.recorders.atomic.update`,
+3 on a copy of the record) at the same marks, and the whole run's recording time as a
+fraction of its evaluation time, estimated from ``--throughput`` designs per second (the
+real model's measured rate, ~400 designs/s on 2 workers).
 
 The same NSGA-II run (same problem, same seed, hence the same evaluations) is made with no
 recorder, with :class:`fowt_mdo.recorders.HDF5Recorder` and with ``om.SqliteRecorder``
@@ -16,7 +29,7 @@ attached to the driver, on two models:
 For each it reports evaluations per second; the recording cost per case in the driver's
 thread, measured around ``Driver.record_iteration`` (OpenMDAO's gathering of the values
 plus every recorder) and around the HDF5 recorder's per-generation commit call; the time of
-the HDF5 writes themselves ("HDF5 writes": read, append, write, fsync, rename, on the recorder's
+the HDF5 writes themselves ("HDF5 writes": the commits, journaled in place, on the recorder's
 worker thread, overlapping the next generation's evaluations, except for the last
 generation); and the wall-time overhead per case against the run without a recorder.
 Medians over ``--repeats`` runs.
@@ -25,6 +38,7 @@ Medians over ``--repeats`` runs.
 from __future__ import annotations
 
 import argparse
+import shutil
 import statistics
 import sys
 import tempfile
@@ -120,6 +134,71 @@ def bench(model, repeats, pop_size, generations):
         print(f"{kind:<10} {cases / wall:9.1f} {rec:18.3f} {write:16.3f} {over:22.3f}")
 
 
+def _cow_commit(record: Path, population: int, checkpoint) -> float:
+    """Seconds of one format-1 commit (copy-on-write of the whole file) on a copy."""
+    from fowt_mdo.recorders import atomic, journal, schema
+
+    copy = record.with_name("cow.h5")
+    shutil.copy(record, copy)
+    journal.settle(copy)
+
+    def write(f):  # the recorder's commit: a generation of rows, the checkpoint replaced
+        rows = f["cases"][-population:]
+        rows["case_id"] += population
+        schema.append_rows(f["cases"], rows)
+        schema.replace_rows(f["checkpoint"], checkpoint)
+        f.attrs["n_cases"] = int(f.attrs["n_cases"]) + len(rows)
+
+    t0 = time.perf_counter()
+    atomic.update(copy, write)
+    seconds = time.perf_counter() - t0
+    copy.unlink()
+    return seconds
+
+
+def bench_commits(total: int, population: int, throughput: float) -> None:
+    """Commit time against the record's size, and the recording overhead of a whole run."""
+    from test_record_large import record_cases, synthetic_recorder
+
+    from fowt_mdo.optimise.base import GenerationReport
+
+    marks = [m for m in (10**4, 10**5, 10**6) if m <= total]
+    rng = np.random.default_rng(1)
+    checkpoint = rng.integers(0, 256, 10**6, dtype=np.uint8).tobytes()
+    with tempfile.TemporaryDirectory() as tmp:
+        record = Path(tmp) / "record.h5"
+        rec = synthetic_recorder(record, run_info={"name": "bench"}, background=False)
+        writes, cow, n_eval, generation = [], {}, 0, 0
+        while n_eval < total:
+            generation += 1
+            ids = np.arange(n_eval, n_eval + population)
+            record_cases(rec, rng, generation, ids)
+            n_eval += population
+            before = rec.timing["write"]
+            rec.commit_generation(GenerationReport(
+                generation, 0, n_eval, n_eval // 2, 10, 0.0, 0.0,
+                {"case_id": ids, "rank": np.zeros(population, int),
+                 "crowding": np.zeros(population)}, ids[:10], checkpoint, n_eval >= total))
+            writes.append((n_eval, rec.timing["write"] - before))
+            for mark in marks:
+                if n_eval - population < mark <= n_eval and mark not in cow:
+                    cow[mark] = statistics.median(_cow_commit(
+                        record, population, np.frombuffer(checkpoint, np.uint8))
+                        for _ in range(3))
+        size = record.stat().st_size
+    print(f"\ncommits: {n_eval} cases of the real schema, population {population}, "
+          f"record {size / 1e6:.0f} MB ({size / n_eval:.0f} B a case)")
+    print(f"{'cases recorded':>15} {'journaled commit ms':>20} {'copy-on-write ms':>17}")
+    for mark in marks:
+        after = [w for n, w in writes if mark < n <= mark + 10 * population] or [writes[-1][1]]
+        print(f"{mark:>15} {statistics.median(after) * 1e3:20.1f} {cow[mark] * 1e3:17.0f}")
+    recording = rec.timing["record"] + rec.timing["commit"]
+    evaluation = n_eval / throughput
+    print(f"whole run: recording {recording:.1f} s in the driver's thread (of which commits "
+          f"{rec.timing['write']:.1f} s), evaluation ~{evaluation:.0f} s at {throughput:g} "
+          f"designs/s (estimated): overhead {recording / evaluation:.2%}")
+
+
 def main(argv=None):
     """Command line of the benchmark."""
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -127,7 +206,15 @@ def main(argv=None):
     p.add_argument("--pop-size", type=int, default=40, help="population of the real model")
     p.add_argument("--generations", type=int, default=4)
     p.add_argument("--skip-real", action="store_true", help="only the toy problem")
+    p.add_argument("--commits", action="store_true", help="commit cost against record size")
+    p.add_argument("--cases", type=int, default=10**6)
+    p.add_argument("--population", type=int, default=1000)
+    p.add_argument("--throughput", type=float, default=400.0,
+                   help="designs per second of the real model, to estimate evaluation time")
     args = p.parse_args(argv)
+    if args.commits:
+        bench_commits(args.cases, args.population, args.throughput)
+        return
     bench("toy", args.repeats, 100, 10)
     if not args.skip_real:
         bench("slack", args.repeats, args.pop_size, args.generations)

@@ -1,9 +1,10 @@
-"""Crash-safe updates of an HDF5 file: copy-on-write, one ``os.replace`` per update.
+"""Crash-safe rewrites of a whole HDF5 file: copy-on-write, one ``os.replace`` per update.
 
-Why not SWMR or in-place appends: HDF5 updates its metadata in place, so a process killed
-in the middle of a write (``kill -9``, power loss) can leave a file that no longer opens,
-and SWMR mode does not protect a *writer* that dies (the file keeps its "open for writing"
-mark and needs ``h5clear``). So :func:`update` works on a copy:
+Used where a file is made or rewritten whole: the first commit of a record (which creates
+it) and the extra groups written once a run is over (:mod:`fowt_mdo.recorders.extras`).
+The recorder's later commits are journaled in place instead
+(:mod:`fowt_mdo.recorders.journal`), so that their cost does not grow with the record.
+:func:`update`:
 
 1. the file is read into memory and HDF5 applies the update there (h5py on a ``BytesIO``:
    HDF5 itself never writes to disk, so a full disk or a read-only folder cannot break the
@@ -30,8 +31,9 @@ import time
 import h5py
 
 #: test hook: seconds to sleep in the middle of every update, half of the new file written
-#: to ``<file>.tmp``, so that a test can SIGKILL a real run during a write
-#: (``tests/test_crash_safety.py``); unset, or 0, in normal runs
+#: to ``<file>.tmp`` (and in the middle of every journaled commit's copy into place,
+#: :mod:`fowt_mdo.recorders.journal`), so that a test can SIGKILL a real run during a
+#: write (``tests/test_crash_safety.py``); unset, or 0, in normal runs
 PAUSE_ENV = "FOWT_MDO_TEST_COMMIT_PAUSE"
 
 

@@ -5,10 +5,16 @@ The core of a record (``/metadata``, ``/cases``, ``/generations``, ``/population
 generation by generation. A later step adds a group of its own at the root (``/explorer``:
 :mod:`fowt_mdo.study.explorer_data`) and never touches the core:
 
-- :func:`write_group` replaces one whole group in one crash-safe update
-  (:func:`fowt_mdo.recorders.atomic.update`: copy-on-write, one ``os.replace``), so a kill
-  in the middle leaves the record exactly as it was before, and the recorder of a resumed
-  run, which copies the file and appends to the core, carries the group along untouched;
+- :func:`write_group` replaces one whole group in one crash-safe update, journaled in
+  place like the recorder's commits (:func:`fowt_mdo.recorders.journal.update`): a kill
+  before its commit point leaves the record as it was, a kill after it leaves a journal
+  that the next reader reads through and the next writer replays, so a reader sees the
+  old group or the new one, never a part; the recorder of a resumed run, which appends to
+  the core, leaves the group untouched. Its cost is what it writes (the group and a few
+  metadata pages), not the record's size, so a step may call it once per item (the
+  ``--polish`` of a front, design by design: :mod:`fowt_mdo.study.polish`). HDF5 does not
+  reuse the space of a replaced group: a group rewritten k times leaves k - 1 old copies
+  in the file (small: the explorer's cards are ~100 kB, a polish row a few hundred bytes);
 - :func:`read_group` gives it back, or None for a record without it (written before the
   group existed, or whose step never ran), so a reader can say what is missing.
 
@@ -24,8 +30,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from fowt_mdo.recorders import atomic, schema
-from fowt_mdo.recorders.reader import read_metadata
+from fowt_mdo.recorders import journal, schema
+from fowt_mdo.recorders.reader import open_record, read_metadata
 
 #: the groups and datasets of the core layout: an extra group may not take their names
 CORE = ("metadata", "cases", "generations", "populations", "pareto", "checkpoint")
@@ -46,7 +52,7 @@ def write_group(path, name: str, arrays: dict, attrs: dict | None = None, *,
     attrs : dict, optional
         Attribute name -> JSON-able value.
     fsync : bool
-        As :func:`fowt_mdo.recorders.atomic.update`.
+        As :func:`fowt_mdo.recorders.journal.update`.
 
     Raises
     ------
@@ -70,7 +76,7 @@ def write_group(path, name: str, arrays: dict, attrs: dict | None = None, *,
         for key, value in (attrs or {}).items():
             group.attrs[key] = schema.to_json(value)
 
-    atomic.update(path, write, fsync=fsync)
+    journal.update(path, write, fsync=fsync)
 
 
 def read_group(path, name: str) -> dict | None:
@@ -82,7 +88,7 @@ def read_group(path, name: str) -> dict | None:
         ``path`` is not a readable run record.
     """
     read_metadata(path)
-    with h5py.File(path, "r") as f:
+    with open_record(path) as f:
         if name not in f or not isinstance(f[name], h5py.Group):
             return None
         group = f[name]

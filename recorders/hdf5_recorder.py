@@ -4,20 +4,36 @@ Attach :class:`HDF5Recorder` to a driver (``prob.driver.add_recorder(rec)``). Ev
 run is buffered in memory; the driver's ``commit_generation`` hook
 (:class:`fowt_mdo.optimise.base.BatchedDriver` calls it once per generation) writes the
 buffered cases, the surviving population, the current Pareto set and the algorithm
-checkpoint in one atomic update (:mod:`fowt_mdo.recorders.atomic`). The layout is
-described in :mod:`fowt_mdo.recorders.schema`.
+checkpoint in one atomic commit. The layout is described in :mod:`fowt_mdo.recorders.schema`.
 
-At any instant ``record.h5`` is therefore a complete, closed file ending at a generation
-boundary, holding exactly the cases of generations ``1..last_generation`` and the checkpoint
-taken right after the last of them. Cases of an unfinished generation are lost by design:
-the checkpoint that would continue from them does not exist, and a resumed run evaluates
-them again (they were never recorded). ``tests/test_crash_safety.py`` checks that every
-run killed at random moments and resumed ends with the populations and Pareto set of the
-uninterrupted run.
+How a commit is made (format version 2; the measurements that chose it are in
+``benchmarks/recorder.md``):
+
+- the first commit creates the file copy-on-write (:func:`fowt_mdo.recorders.atomic.update`:
+  the image built in memory, written to ``record.h5.tmp``, renamed into place);
+- every later commit is journaled in place (:func:`fowt_mdo.recorders.journal.update`): HDF5
+  applies the generation to an in-memory overlay of the file; the pages it adds are written
+  past the file's end, the committed pages it changes into a checksummed journal after
+  them, one ``fsync`` (the commit point), then the journal is copied over the old pages
+  and cut off. The cost is what the generation adds plus a few metadata pages, flat in the
+  record's size; the rest of the file is never read or rewritten.
+
+At any instant ``record.h5`` therefore holds, as read by :func:`fowt_mdo.recorders.read_run`
+(which reads a committed journal and ignores the bytes of an unfinished commit), exactly
+the cases of generations ``1..last_generation`` and the checkpoint taken right after the
+last of them; the next writer replays or cuts off what a kill left. Cases of an unfinished
+generation are lost by design: the checkpoint that would continue from them does not exist,
+and a resumed run evaluates them again. ``tests/test_crash_safety.py`` and
+``tests/test_record_large.py`` check that runs killed at random moments, and inside writes,
+resume to the populations and Pareto set of the uninterrupted run.
+
+Rejected: copy-on-write for every commit (format 1: a commit rewrote the whole file, ~1 s a
+commit at 10^6 cases, quadratic over a run); HDF5's SWMR mode (a killed SWMR writer leaves a
+file that plain HDF5 refuses to open and that cannot be reopened for writing without
+``h5clear``, and a generation's rows, attributes and checkpoint are not committed together).
 
 The commit is paid once per generation, on a worker thread while the next generation is
-evaluated, and amortised over the population (``benchmarks/bench_recorder.py``,
-``benchmarks/recorder.md``).
+evaluated (``benchmarks/bench_recorder.py``).
 """
 
 from __future__ import annotations
@@ -33,7 +49,8 @@ from pathlib import Path
 import numpy as np
 from openmdao.recorders.case_recorder import CaseRecorder
 
-from fowt_mdo.recorders import atomic, schema
+from fowt_mdo.recorders import atomic, journal, schema
+from fowt_mdo.recorders.reader import read_metadata
 
 logger = logging.getLogger(__name__)
 
@@ -52,7 +69,7 @@ class _Var:
 
 
 class HDF5Recorder(CaseRecorder):
-    """Record a driver's evaluations and generations to one HDF5 file, copy-on-write.
+    """Record a driver's evaluations and generations to one HDF5 file, journaled commits.
 
     Parameters
     ----------
@@ -97,6 +114,7 @@ class HDF5Recorder(CaseRecorder):
         self._buffer = {}
         self._num_designs = 1
         self._generational = False
+        self._migrate_from = None  # format version of the record continued, once checked
 
     # ------------------------------------------------------------------ OpenMDAO API
     def startup(self, recording_requester, comm=None):
@@ -265,9 +283,23 @@ class HDF5Recorder(CaseRecorder):
         return ok, reasons
 
     def _atomic_update(self, write) -> None:
-        create = None if self.append and self.path.exists() else self._create
-        atomic.update(self.path, write, create=create, fsync=self.fsync)
+        if self.append and self.path.exists():
+            if self._migrate_from is None:  # the first commit to an existing record
+                self._migrate_from = self._check_version()
+            journal.update(self.path, write, fsync=self.fsync)
+        else:
+            atomic.update(self.path, write, create=self._create, fsync=self.fsync)
+            self._migrate_from = schema.FORMAT_VERSION
         self.append = True  # every later commit continues this file
+
+    def _check_version(self) -> int:
+        """The format version of the record continued (refused if it has no migration)."""
+        version = int(read_metadata(self.path)["format_version"])
+        schema.check_resumable(self.path, version)
+        if version != schema.FORMAT_VERSION:
+            logger.info("record %s: format version %d -> %d at this commit (%s)", self.path,
+                        version, schema.FORMAT_VERSION, schema.MIGRATIONS[version])
+        return version
 
     def _create(self, f) -> None:
         info = self.run_info
@@ -302,7 +334,10 @@ class HDF5Recorder(CaseRecorder):
             self._append_generation(f, report)
         schema.replace_rows(f["pareto"], np.asarray(report.pareto_ids, np.int64))
         schema.replace_rows(f["checkpoint"], np.frombuffer(report.checkpoint, dtype=np.uint8))
+        if self._migrate_from not in (None, schema.FORMAT_VERSION):
+            f.attrs["migrated_from"] = self._migrate_from
         f.attrs.update({
+            "format_version": schema.FORMAT_VERSION,
             "specification": schema.to_json(self.run_info.get("specification", {})),
             "n_cases": n_cases + len(ids),
             "last_generation": max(report.generation, int(f.attrs["last_generation"])),

@@ -13,15 +13,16 @@ in the name (``displacement_t``, ...). ``run.metadata`` is a plain dict.
 
 from __future__ import annotations
 
+import contextlib
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pandas as pd
 
-from fowt_mdo.recorders.schema import FORMAT, FORMAT_VERSION, RecordError
+from fowt_mdo.recorders import journal
+from fowt_mdo.recorders.schema import FORMAT, READABLE, RecordError
 
 
 @dataclass
@@ -96,11 +97,11 @@ def read_metadata(path) -> dict:
     dict
         As :attr:`RunRecord.metadata`.
     """
-    with _open(path) as f:
+    with open_record(path) as f:
         return _metadata(f, path)
 
 
-def read_run(path, *, checkpoint: bool = False) -> RunRecord:
+def read_run(path, *, checkpoint: bool = False, cases: bool = True) -> RunRecord:
     """Read a run record.
 
     Parameters
@@ -109,6 +110,11 @@ def read_run(path, *, checkpoint: bool = False) -> RunRecord:
         Record file written by :class:`~fowt_mdo.recorders.HDF5Recorder`.
     checkpoint : bool
         Also load the pickled algorithm (``RunRecord.checkpoint``).
+    cases : bool
+        Load every case (``RunRecord.cases``); with False only the Pareto set's rows are
+        kept (read slice by slice, :data:`CHUNK` cases at a time) and ``cases`` is empty:
+        for records too large to hold whole (a 10^6-design sweep), with
+        :func:`iter_cases` for the rest.
 
     Returns
     -------
@@ -120,40 +126,88 @@ def read_run(path, *, checkpoint: bool = False) -> RunRecord:
         The file is missing, not HDF5, truncated, or not a fowt_mdo run record.
     """
     path = Path(path)
-    with _open(path) as f:
+    with open_record(path) as f:
         try:
             meta = _metadata(f, path)
-            cases = _cases(f, meta["variables"])
             pareto_ids = f["pareto"][:]
+            if cases:
+                table = _cases(f, meta["variables"])
+            else:
+                table = pd.concat([part.loc[part.index.intersection(pareto_ids)]
+                                   for part in _slices(f, meta["variables"], CHUNK)])
             generations = pd.DataFrame(f["generations"][:])
             populations = pd.DataFrame(f["populations"][:])
             ckpt = f["checkpoint"][:].tobytes() if checkpoint else b""
         except (KeyError, OSError, ValueError) as err:
             raise RecordError(f"record {path} is damaged: {err}") from None
-    pareto = cases.loc[cases.index.intersection(pareto_ids)]
+    pareto = table.loc[table.index.intersection(pareto_ids)]
     objectives = [c for v in meta["variables"].values() if v["role"] == "objective"
                   for c in v["columns"]]
     pareto = pareto.sort_values(objectives[:1]) if objectives else pareto
-    return RunRecord(path, meta, cases, pareto, generations, populations, ckpt)
+    return RunRecord(path, meta, table if cases else table.iloc[:0], pareto, generations,
+                     populations, ckpt)
 
 
-def _open(path):
+def iter_cases(path, *, chunk: int | None = None):
+    """The record's cases (as :attr:`RunRecord.cases`) in slices of ``chunk`` rows
+    (default :data:`CHUNK`), in case order: a record too large to hold whole read with
+    the memory of one slice. The record stays open (a shared lock, as every reader holds)
+    until the iteration ends.
+
+    Raises
+    ------
+    RecordError
+        As :func:`read_run`.
+    """
+    path = Path(path)
+    with open_record(path) as f:
+        try:
+            meta = _metadata(f, path)
+            yield from _slices(f, meta["variables"], int(chunk or CHUNK))
+        except (KeyError, OSError, ValueError) as err:
+            raise RecordError(f"record {path} is damaged: {err}") from None
+
+
+def _slices(f, variables, chunk: int):
+    n = f["cases"].shape[0]
+    for start in range(0, max(n, 1), chunk):
+        yield _cases(f, variables, slice(start, min(start + chunk, n)))
+
+
+#: cases per slice of :func:`iter_cases` (~40 MB of a real model's outputs)
+CHUNK = 100_000
+
+
+@contextlib.contextmanager
+def open_record(path):
+    """The record at ``path`` open read-only (``h5py.File``) as of its last commit.
+
+    Through :func:`fowt_mdo.recorders.journal.open_read`: a commit being copied into place
+    is waited for, a committed journal is read, an unfinished commit's bytes are ignored.
+    Raises :class:`RecordError` for a missing or unreadable file.
+    """
     path = Path(path)
     if not path.is_file():
         raise RecordError(f"record {path} does not exist")
-    try:
-        return h5py.File(path, "r")
-    except OSError as err:
-        reason = str(err).split("(")[0].strip().rstrip(",") or "unreadable"
-        raise RecordError(f"record {path} is not a readable HDF5 file ({reason})") from None
+    with contextlib.ExitStack() as stack:
+        try:
+            f = stack.enter_context(journal.open_read(path))
+        except OSError as err:
+            reason = str(err).split("(")[0].strip().rstrip(",") or "unreadable"
+            raise RecordError(f"record {path} is not a readable HDF5 file ({reason})") \
+                from None
+        yield f
+
 
 
 def _metadata(f, path) -> dict:
     if f.attrs.get("format") != FORMAT:
         raise RecordError(f"{path} is not a fowt_mdo run record")
-    if int(f.attrs.get("format_version", -1)) != FORMAT_VERSION:
-        raise RecordError(f"record {path} has format version {f.attrs.get('format_version')}, "
-                          f"this fowt_mdo reads version {FORMAT_VERSION}")
+    version = int(f.attrs.get("format_version", -1))
+    if version not in READABLE:
+        newer = "; a newer fowt_mdo wrote it" if version > max(READABLE) else ""
+        raise RecordError(f"record {path} has format version {version}, this fowt_mdo reads "
+                          f"versions {', '.join(map(str, READABLE))}{newer}")
     meta = {k: _plain(v) for k, v in f.attrs.items()}
     meta["specification"] = json.loads(meta["specification"])
     for k, v in f["metadata"].attrs.items():
@@ -169,8 +223,8 @@ def _plain(value):
     return value
 
 
-def _cases(f, variables) -> pd.DataFrame:
-    rows = f["cases"][:]
+def _cases(f, variables, rows=slice(None)) -> pd.DataFrame:
+    rows = f["cases"][rows]
     data = {}
     for name in rows.dtype.names:
         values = rows[name]

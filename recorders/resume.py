@@ -13,10 +13,8 @@ import fcntl
 import os
 from pathlib import Path
 
-import h5py
-
-from fowt_mdo.recorders.reader import read_metadata
-from fowt_mdo.recorders.schema import RecordError
+from fowt_mdo.recorders.reader import open_record, read_metadata
+from fowt_mdo.recorders.schema import RecordError, check_resumable
 
 #: specification fields a resumed run may change (a longer run continues the same search)
 RESUMABLE_CHANGES = ("generations",)
@@ -96,9 +94,11 @@ def check_same_problem(path, name: str, specification: dict, *,
     Raises
     ------
     RecordError
-        Unreadable record, another problem, another specification, or no checkpoint.
+        Unreadable record, another problem, another specification, no checkpoint, or a
+        format version that cannot be continued (:func:`~fowt_mdo.recorders.schema.check_resumable`).
     """
     meta = read_metadata(path)
+    check_resumable(path, int(meta["format_version"]))
     if meta["problem"] != name:
         raise RecordError(f"record {path} belongs to problem '{meta['problem']}', "
                           f"not '{name}'")
@@ -119,7 +119,7 @@ def check_same_problem(path, name: str, specification: dict, *,
 def load_checkpoint(path) -> bytes:
     """The pickled algorithm stored in the record (raise :class:`RecordError` if none)."""
     try:
-        with h5py.File(path, "r") as f:
+        with open_record(path) as f:
             data = f["checkpoint"][:].tobytes()
     except (OSError, KeyError) as err:
         raise RecordError(f"record {path} has no readable checkpoint ({err})") from None
@@ -129,7 +129,9 @@ def load_checkpoint(path) -> bytes:
 
 
 def remove_stale_temp(path) -> None:
-    """Delete ``<record>.tmp`` left by a commit that was killed (hold the lock first)."""
+    """Delete ``<record>.tmp`` left by a killed first commit, or by a commit of a format 1
+    record (copy-on-write); hold the lock first. (The bytes a killed journaled commit
+    leaves are inside the record: :func:`fowt_mdo.recorders.journal.recover`.)"""
     tmp = Path(path).with_name(Path(path).name + ".tmp")
     tmp.unlink(missing_ok=True)
 

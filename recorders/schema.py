@@ -1,10 +1,24 @@
 """Layout of a run record (one HDF5 file per run), shared by the recorder and the reader.
 
+Format versions (root attribute ``format_version``):
+
+- **1** (fowt_mdo until 2026-12): every commit rewrote the whole file (copy-on-write and
+  ``os.replace``); the file never holds more than its HDF5 image;
+- **2**: commits are journaled in place (:mod:`fowt_mdo.recorders.journal`): the file may end
+  in a journal of a committed update not yet copied into place, or in the bytes of an update
+  killed before its commit. A reader that does not know the journal could read a half-copied
+  file, hence the new number. Groups, tables and attributes are those of version 1.
+
+Both are read (:data:`READABLE`). A record of an older version is continued through its
+migration (:data:`MIGRATIONS`), applied by the first commit of the resumed run; one without
+a migration is refused in one line (:func:`check_resumable`).
+
 ::
 
     /               attrs: format, format_version, problem, specification (JSON), seed,
                            status ('running' | 'complete'), created, updated,
-                           last_generation, n_cases
+                           last_generation, n_cases; migrated_from (a record continued
+                           from an older version: the version it had)
     /metadata       attrs: constants (JSON, every constant of fowt_mdo.constants),
                            versions (JSON), driver (JSON options), variables (JSON: role,
                            OpenMDAO name, units, bounds and column names of every variable)
@@ -47,8 +61,14 @@ import numpy as np
 
 #: value of the root attribute ``format``
 FORMAT = "fowt_mdo.run-record"
-#: bump when the layout changes incompatibly
-FORMAT_VERSION = 1
+#: bump when the layout or the commit protocol changes incompatibly
+FORMAT_VERSION = 2
+#: versions whose tables :func:`fowt_mdo.recorders.read_run` reads
+READABLE = (1, 2)
+#: how a record of an older version becomes one of :data:`FORMAT_VERSION` before a resumed
+#: run appends to it: version -> what the first commit of the resumed run does
+MIGRATIONS = {1: "nothing to convert (same tables); the first journaled commit raises "
+                 "format_version to 2"}
 #: vlen UTF-8 strings in HDF5
 STR = h5py.string_dtype()
 #: fields of a case row other than the recorded variables (which sit after generation)
@@ -68,6 +88,15 @@ PACKAGES = ("fowt_mdo", "numpy", "scipy", "openmdao", "pymoo", "h5py", "pandas",
 
 class RecordError(ValueError):
     """A run record that cannot be read, or does not belong to the problem at hand."""
+
+
+def check_resumable(path, version: int) -> None:
+    """Raise :class:`RecordError` (one line, why) unless a run may append to a record of
+    ``version``: the current one, or an older one with a migration."""
+    if version != FORMAT_VERSION and version not in MIGRATIONS:
+        raise RecordError(f"record {path} has format version {version}: this fowt_mdo reads "
+                          f"its tables but cannot continue it (no migration from version "
+                          f"{version} to {FORMAT_VERSION}); start a new run")
 
 
 def case_dtype(variables) -> np.dtype:

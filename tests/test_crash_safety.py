@@ -6,7 +6,8 @@ subprocess (pop 8, 6 generations, 30 frequencies: the ``e2e_slack`` study of
 seeded random fractions of the time the run has left, so that they fall anywhere in the
 loop (evaluations, background commits, ask/tell) however fast the machine is; one kill is
 made in the middle of an HDF5 write, deterministically, through the recorder's test hook
-``FOWT_MDO_TEST_COMMIT_PAUSE`` (a sleep inside the commit, the copy half written).
+``FOWT_MDO_TEST_COMMIT_PAUSE`` (a sleep inside a journaled commit, half of its journal
+copied over the record: the worst moment, the file itself half overwritten).
 """
 
 from __future__ import annotations
@@ -29,8 +30,8 @@ import pytest
 import real_runs
 
 from fowt_mdo import cli
-from fowt_mdo.recorders import read_metadata, read_run
-from fowt_mdo.recorders.atomic import PAUSE_ENV
+from fowt_mdo.recorders import journal, read_metadata, read_run
+from fowt_mdo.recorders.journal import PAUSE_ENV
 
 RUN_PROBLEM = Path(sys.executable).with_name("run_problem")
 GENERATIONS = 6
@@ -93,6 +94,17 @@ def _resume_to_the_end(script: Path, run_dir: Path, ref):
         pd.testing.assert_series_equal(resumed.cases.loc[before.index, "time"], before["time"])
 
 
+def _commit_under_way(record: Path) -> bool:
+    """A commit was under way: a journal or an unfinished commit's bytes in the record, or
+    the copy of a first (copy-on-write) commit beside it."""
+    if record.with_name(record.name + ".tmp").exists():
+        return True
+    try:
+        return journal.state(record) != "clean"
+    except OSError:  # not there yet
+        return False
+
+
 def _last_generation(record: Path) -> int:
     try:
         return int(read_metadata(record)["last_generation"])
@@ -102,7 +114,8 @@ def _last_generation(record: Path) -> int:
 
 class _KilledRun:
     """``run_problem [--resume]`` on a folder, SIGKILLed ``delay`` s after its loop started,
-    or (``in_write``) while it is writing HDF5 with a record already in place."""
+    or (``in_write``) ``delay`` s into the pause of a journaled commit (half of its journal
+    copied over the record)."""
 
     def __init__(self, script, run_dir, *, delay, in_write=False, pause=0.5):
         env = dict(os.environ)
@@ -110,7 +123,6 @@ class _KilledRun:
         if in_write:
             env[PAUSE_ENV] = str(pause)
         self.record = run_dir / "record.h5"
-        self.tmp = run_dir / "record.h5.tmp"
         self.delay, self.in_write = delay, in_write
         self.proc = subprocess.Popen(
             [str(RUN_PROBLEM), str(script), "--run-dir", str(run_dir), *_continue(run_dir)],
@@ -125,7 +137,7 @@ class _KilledRun:
         else:
             return  # ended without running the loop
         if self.in_write:
-            while not (self.tmp.exists() and self.record.exists()):
+            while not self._journal_pending():
                 if self.proc.poll() is not None:
                     return
                 time.sleep(0.002)
@@ -134,6 +146,12 @@ class _KilledRun:
             os.kill(self.proc.pid, signal.SIGKILL)
         for _ in self.proc.stderr:  # drain
             pass
+
+    def _journal_pending(self) -> bool:
+        try:
+            return journal.state(self.record) == "journal"
+        except OSError:  # no record yet
+            return False
 
     def killed(self) -> bool:
         """Wait for the run; True if it died of the SIGKILL."""
@@ -171,13 +189,13 @@ def test_sigkill_at_random_moments_and_mid_write_then_resume(tmp_path, reference
         assert (snapshot / ".lock").exists()  # stale: must not block the resume
         g = _assert_prefix_of(snapshot / "record.h5", ref) if (
             snapshot / "record.h5").exists() else 0
-        # the run removed any stale copy before its loop: a copy left means a commit was
-        # under way when the kill came (a finished commit renames its copy into place)
-        mid_write = (snapshot / "record.h5.tmp").exists()
+        # a commit under way when the kill came left its journal or its bytes in the record
+        # (a finished commit cuts them off), or the copy of a first commit beside it
+        mid_write = _commit_under_way(snapshot / "record.h5")
         kills.append({"delay_s": round(float(delay), 3), "generations_kept": g,
                       "mid_write": mid_write, "chain": chain.name})
-        if in_write:
-            assert mid_write and g >= 1  # killed with the half-written copy open
+        if in_write:  # killed with the record half overwritten by a committed journal
+            assert journal.state(snapshot / "record.h5") == "journal" and g >= 2
         pending = snapshot
     _resume_to_the_end(script, pending, ref)
     assert sum(k["mid_write"] for k in kills) >= 1
@@ -294,7 +312,8 @@ def test_unwritable_folder_mid_run_stops_in_one_line_and_resumes(tmp_path, refer
         g = _assert_prefix_of(record, ref)
         assert 2 <= g < GENERATIONS and f"up to generation {g}:" in last
         if how != "read_only":  # a failed commit gives its space back (a read-only folder
-            assert not (run_dir / "record.h5.tmp").exists()  # keeps it: the resume removes it)
+            assert not record.with_name("record.h5.tmp").exists()  # keeps it: the resume
+            assert journal.state(record) != "debris"  # removes it; a journal left is committed)
         for step in list(undo[:-1] if how == "disk_full" else undo):  # make room again
             step()
             undo.remove(step)

@@ -24,7 +24,7 @@ import real_runs
 from fowt_mdo import cli
 from fowt_mdo.constants import G
 from fowt_mdo.physics import dynamics
-from fowt_mdo.recorders import RecordError, read_group, read_run, write_group
+from fowt_mdo.recorders import RecordError, journal, read_group, read_run, write_group
 from fowt_mdo.recorders.atomic import PAUSE_ENV
 from fowt_mdo.study import Study, explorer, explorer_data, run
 
@@ -113,28 +113,36 @@ def test_extra_groups_refuse_core_names_and_non_records(tmp_path, ref_copy):
     assert read_group(run_dir / "record.h5", "no_such_group") is None
 
 
-def test_a_kill_in_the_middle_of_the_card_write_leaves_the_record_as_it_was(ref_copy):
-    """The card data are written by the recorder's copy-on-write update: SIGKILLed with the
-    new copy half written, the record is byte for byte the old one, and resumes."""
+def test_a_kill_in_the_middle_of_the_card_write_leaves_a_whole_record(ref_copy):
+    """The card data are written by the recorder's journaled update: SIGKILLed with its
+    journal half copied into place, the record reads with the whole group (the commit
+    point had passed) and its core as before; a resume finds the cards current, and the
+    next writer replays the journal."""
     script, run_dir = ref_copy
     record = run_dir / "record.h5"
     with h5py.File(record, "r+") as f:
         del f[explorer_data.GROUP]
-    before = _digest(record)
+    core = real_runs.comparable(read_run(record))
     code = ("import sys; from fowt_mdo.study.explorer_data import record_card_data; "
             "record_card_data(sys.argv[1])")
     proc = subprocess.Popen([sys.executable, "-c", code, str(record)],
                             env={**os.environ, PAUSE_ENV: "60"}, stderr=subprocess.DEVNULL)
-    tmp = record.with_name("record.h5.tmp")
     deadline = time.monotonic() + 120
-    while not tmp.exists() and time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.05)
-    assert tmp.exists(), "the write never started"
+    while journal.state(record) != "journal" and time.monotonic() < deadline \
+            and proc.poll() is None:
+        time.sleep(0.02)
+    assert journal.state(record) == "journal", "the write never reached its journal"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    assert _digest(record) == before and read_group(record, explorer_data.GROUP) is None
-    assert cli.main([str(script), "--resume", "--run-dir", str(run_dir)]) == 0  # writes them
-    assert read_group(record, explorer_data.GROUP) is not None and not tmp.exists()
+    group = read_group(record, explorer_data.GROUP)  # read through the journal
+    assert group is not None and group["arrays"]
+    for a, b in zip(core, real_runs.comparable(read_run(record))):
+        pd.testing.assert_frame_equal(a, b)
+    assert cli.main([str(script), "--resume", "--run-dir", str(run_dir)]) == 0  # nothing to do
+    journal.settle(record)  # what the next writer does first: the journal replayed
+    assert journal.state(record) == "clean"
+    again = read_group(record, explorer_data.GROUP)
+    assert again["attrs"] == group["attrs"] and again["arrays"].keys() == group["arrays"].keys()
 
 
 def test_the_page_holds_the_front_as_pareto_csv_and_no_network(ref_copy):

@@ -16,7 +16,7 @@ import toy_problem
 from toy_problem import build_toy, run_toy
 
 from fowt_mdo import cli
-from fowt_mdo.recorders import HDF5Recorder, load_checkpoint, read_metadata, read_run
+from fowt_mdo.recorders import HDF5Recorder, journal, load_checkpoint, read_metadata, read_run
 
 TESTS = Path(__file__).parent
 
@@ -128,9 +128,9 @@ def test_toy_sigkill_in_the_middle_of_a_write(tmp_path, toy_reference):
     finally:
         proc.wait(timeout=60)
     assert proc.returncode == -signal.SIGKILL
-    # HDF5 appends the generation in memory (recorders/atomic.py): nothing half
-    # written reached the disk (the disk write is killed in tests/test_crash_safety.py)
-    assert not Path(str(path) + ".tmp").exists()
+    # HDF5 appends the generation to an in-memory overlay (recorders/journal.py): nothing
+    # half written reached the disk (the disk write is killed in tests/test_crash_safety.py)
+    assert not Path(str(path) + ".tmp").exists() and journal.state(path) == "clean"
     meta = read_metadata(path)  # the record itself is intact, at generation 2
     assert meta["last_generation"] == 2 and meta["n_cases"] == 24
     run_toy(path, resume=True)
