@@ -8,14 +8,19 @@
     run_problem problems/thesis_study.py [--run-dir DIR] [--resume] [--pop-size N]
                            [--generations N] [--seed S] [--radii R,R,...] [--volumes N]
     run_problem PROBLEM.py [--sweep] --explorer [--run-dir DIR]
+    run_problem PROBLEM.py --polish [--run-dir DIR]
+    run_problem PROBLEM_slsqp.py [--run-dir DIR]
 
 A script's ``study`` is a :class:`fowt_mdo.study.Study` (NSGA-II, or with ``--sweep`` the
 thesis's full-factorial grid of its class, depth and sea state; ``--radii`` and
 ``--volumes`` restrict the grid) or a :class:`fowt_mdo.study.campaign.ThesisStudy` (the
 thesis's ten cases and the study report). ``--explorer`` rebuilds a run folder's
-``explorer.html`` from its record, evaluating nothing. What each mode does in its run folder is
-:mod:`fowt_mdo.study.run`; :data:`MODE_OPTIONS` says which options each mode takes. This
-module parses, picks the mode and turns the outcome into an exit code.
+``explorer.html`` from its record, evaluating nothing. ``--polish`` refines the recorded
+Pareto set with SLSQP (:mod:`fowt_mdo.study.polish`); a script whose ``study`` is a
+:class:`fowt_mdo.study.gradient.SLSQPStudy` runs SLSQP from its starts. What each mode does
+in its run folder is :mod:`fowt_mdo.study.run` (and those two modules);
+:data:`MODE_OPTIONS` says which options each mode takes. This module parses, picks the mode
+and turns the outcome into an exit code.
 
 Exit codes: 0 done, 1 internal error (one line; traceback in ``run.log``), 2 bad input
 (one line on stderr, nothing overwritten) or a run folder that can no longer be written (a
@@ -38,7 +43,7 @@ logger = logging.getLogger("fowt_mdo.cli")
 PROG = "run_problem"
 #: the options that pick or shape a mode (argparse dests, in the order of the help)
 OPTIONS = ("pop_size", "generations", "seed", "resume", "trust_record", "n2", "sweep", "radii",
-           "volumes", "explorer")
+           "volumes", "explorer", "polish")
 #: the options each mode takes (besides --run-dir), and what to say of any other option
 #: given: "<option> does not apply to <what>"
 MODE_OPTIONS = {
@@ -49,6 +54,9 @@ MODE_OPTIONS = {
     "thesis study": ({"pop_size", "generations", "seed", "resume", "radii", "volumes",
                       "explorer"},
                      "the thesis study (--sweep and --n2 apply to one problem)"),
+    "polish": ({"polish"}, "--polish (it refines the recorded front with SLSQP: no NSGA-II "
+                           "settings, --resume, --n2, --sweep or --explorer)"),
+    "slsqp": (set(), "an SLSQP problem (it runs SLSQP from its starts: only --run-dir)"),
 }
 
 
@@ -81,6 +89,10 @@ def _parser(with_problem: bool) -> argparse.ArgumentParser:
     p.add_argument("--explorer", action="store_true",
                    help="rebuild explorer.html from the record in the run folder (with --sweep: "
                         "the sweep's folder) and stop; evaluates nothing")
+    p.add_argument("--polish", action="store_true",
+                   help="refine the Pareto set recorded in the run folder with SLSQP (each "
+                        "design's epsilon-constraint problem), recorded in its record.h5; "
+                        "a stopped polish resumes")
     return p
 
 
@@ -136,6 +148,7 @@ def run(study, argv=None) -> None:
 def load_study(path):
     """The ``study`` defined by the problem script at ``path`` (raise UsageError if none)."""
     from fowt_mdo.study.campaign import ThesisStudy
+    from fowt_mdo.study.gradient import SLSQPStudy
     from fowt_mdo.study.spec import Study
 
     path = Path(path)
@@ -151,7 +164,7 @@ def load_study(path):
     except Exception as err:  # noqa: BLE001 -- any failure of a user script is bad input
         raise UsageError(f"problem script {path} failed: {type(err).__name__}: {err}") from None
     study = namespace.get("study")
-    if not isinstance(study, (Study, ThesisStudy)):
+    if not isinstance(study, (Study, ThesisStudy, SLSQPStudy)):
         raise UsageError(f"problem script {path} defines no `study = Study(...)`")
     return study
 
@@ -183,13 +196,21 @@ def _run_checked(study, args) -> int:
 def _dispatch(study, args) -> int:
     """NSGA-II run, sweep, or the thesis study, as the script and the options say."""
     from fowt_mdo.study import run
+    from fowt_mdo.study.gradient import SLSQPStudy
     from fowt_mdo.study.spec import Study
 
-    mode = "sweep" if args.sweep else "nsga2"
-    if not isinstance(study, Study):  # a ThesisStudy (problems/thesis_study.py)
+    mode = "sweep" if args.sweep else "polish" if args.polish else "nsga2"
+    if isinstance(study, SLSQPStudy):
+        mode = "slsqp"
+    elif not isinstance(study, Study):  # a ThesisStudy (problems/thesis_study.py)
         mode = "thesis study"
-        _not_under_mpirun("the thesis study (it starts its own worker processes)")
+    if args.polish and mode not in ("polish", "nsga2"):
+        raise UsageError(f"--polish does not apply to {MODE_OPTIONS[mode][1]}")
     _check_options(mode, args)
+    if mode in ("polish", "slsqp"):
+        _not_under_mpirun(f"{'--polish' if mode == 'polish' else 'SLSQP'} (one design at a "
+                          "time)")
+        return _gradient_mode(mode, study, args.run_dir)
     if args.explorer:
         _explorer_alone(args)
         _not_under_mpirun("--explorer (it writes one page)")
@@ -206,6 +227,17 @@ def _dispatch(study, args) -> int:
         raise UsageError("--trust-record goes with --resume")
     return run.optimise(study, args.run_dir, resume=args.resume, n2=args.n2,
                         trust_record=args.trust_record)
+
+
+def _gradient_mode(mode: str, study, run_dir) -> int:
+    """``--polish`` of a recorded front, or an SLSQP problem from its starts."""
+    if mode == "polish":
+        from fowt_mdo.study.polish import polish
+
+        return polish(study, run_dir)
+    from fowt_mdo.study.gradient import run_slsqp
+
+    return run_slsqp(study, run_dir)
 
 
 def _check_options(mode: str, args) -> None:

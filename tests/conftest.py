@@ -38,7 +38,7 @@ MODULE_KIND = {
     "test_explorer_profile": "unit", "test_explorer_data": "integration",
     "test_explorer_browser": "end_to_end",
     "test_physics_switch": "integration", "test_partials": "integration",
-    "test_totals": "integration",
+    "test_totals": "integration", "test_slsqp": "integration", "test_polish": "end_to_end",
     "test_model": "integration", "test_evaluate_workers": "integration",
     "test_properties": "integration", "test_recorder": "integration",
     "test_resume": "integration", "test_sweep": "integration",
@@ -51,6 +51,7 @@ MODULE_KIND = {
 TEST_KIND = {
     **{("test_sweep", name): "unit" for name in (
         "test_non_dominated_matches_brute_force", "test_non_dominated_ignores_non_finite_and_empty",
+        "test_pareto_archive_of_a_stream_is_the_front_of_the_whole",
         "test_hypervolume_of_a_box_and_of_a_dominated_point", "test_restricted_grid")},
     ("test_sweep", "test_cli_sweep_end_to_end"): "end_to_end",
     ("test_sweep", "test_thesis_study_tiny"): "end_to_end",

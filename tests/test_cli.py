@@ -161,12 +161,15 @@ def test_problem_scripts_define_valid_studies():
     assert names >= {"tlp_6m", "tlp_10m", "slack_6m", "slack_10m", "taut_6m", "taut_10m",
                      "tlp_6m_60m", "tlp_10m_60m", "slack_6m_60m"}
     from fowt_mdo.study.campaign import ThesisStudy
+    from fowt_mdo.study.gradient import SLSQPStudy
 
     for path in PROBLEMS:
         study = cli.load_study(path)
         assert study.name == path.stem
         if isinstance(study, ThesisStudy):  # the ten-case study, tested in test_sweep.py
             continue
+        if isinstance(study, SLSQPStudy):  # on the study of its NSGA-II script (test_slsqp.py)
+            study = study.study
         depth = 60.0 if path.stem.endswith("_60m") else 200.0
         assert study.water_depth == depth and study.hs == float(path.stem.split("_")[1][:-1])
         assert study.line_angle_deg == (90.0 if study.mooring == "tlp" else 45.0)

@@ -108,3 +108,42 @@ def test_the_check_can_fail():
     platform.compute_partials = wrong.__get__(platform)
     err = worst_errors(check(prob, ["platform"]))
     assert err["platform", "concrete_mass", "radius"] > 1.0
+
+
+def test_margins_of_the_smooth_sides_are_the_margins_of_abs_pitch_bit_for_bit():
+    """NSGA-II's margins, now the smaller of each ``|pitch|`` margin's two smooth sides,
+    equal the formulas with ``|pitch|`` to the last bit (so its runs are unchanged), for
+    pitches of both signs, zero and NaN; the other margins are the smooth ones themselves."""
+    from fowt_mdo import constants as K
+    from fowt_mdo.physics import criteria
+
+    rng = np.random.default_rng(7)
+    n = 400
+    th = rng.normal(0.0, 0.05, n)
+    th[:3] = (0.0, -0.0, np.nan)
+    args = dict(radius=rng.uniform(5, 20, n), draft=rng.uniform(5, 40, n),
+                c55_hydro=rng.uniform(1e7, 1e9, n), c55_mooring=rng.uniform(0, 1e8, n),
+                pitch_static=th, pitch_rms=rng.uniform(0, 0.05, n),
+                tension_static=rng.uniform(1e5, 1e7, (n, 2)),
+                tension_rms=rng.uniform(0, 1e6, (n, 2)), free_surface_rms=rng.uniform(0, 3, n),
+                concrete_mass=rng.uniform(-1e6, 1e7, n), concrete_height=rng.uniform(0, 30, n),
+                displacement_mass=rng.uniform(1e6, 2e7, n), volume=rng.uniform(1e3, 2e4, n))
+    for mooring in ("tlp", "slack"):
+        m = criteria.margins(mooring=mooring, **args)
+        a = np.abs(th)
+        lim_dyn = np.radians(K.MAX_DYNAMIC_PITCH_DEG)
+        lim_stat = np.radians(K.MAX_STATIC_PITCH_DEG)
+        col = criteria.CONSTRAINT_NAMES.index
+        np.testing.assert_array_equal(
+            m[:, col("dynamic_pitch")], (lim_dyn - (a + K.DYNAMIC_PITCH_SIGMA * args["pitch_rms"]))
+            / lim_dyn)
+        np.testing.assert_array_equal(
+            m[:, col("slamming")], (args["draft"] - args["radius"] * a - K.SLAMMING_SIGMA
+                                    * args["free_surface_rms"]) / args["draft"])
+        if mooring == "slack":
+            np.testing.assert_array_equal(m[:, col("static_pitch")], (lim_stat - a) / lim_stat)
+        smooth = criteria.smooth_margins(mooring=mooring, **args)
+        for name, sources in criteria.MARGIN_SOURCES.items():
+            if len(sources) == 1:
+                np.testing.assert_array_equal(m[:, col(name)],
+                                              smooth[:, criteria.SMOOTH_NAMES.index(name)])

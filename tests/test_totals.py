@@ -20,7 +20,8 @@ from test_partials import DESIGNS, model_at
 
 from fowt_mdo.components.derivatives import MissingPartialsError
 
-OF = ["merit.nacelle_rms_acc", "merit.displacement", "merit.max_tension", "merit.margins"]
+OF = ["merit.nacelle_rms_acc", "merit.displacement", "merit.max_tension", "merit.margins",
+      "merit.smooth_margins", "merit.line_tensions"]
 WRT = ["radius", "draft", "line_tension"]
 STEP = 1e-4
 RTOL = 1e-4

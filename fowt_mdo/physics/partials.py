@@ -130,12 +130,12 @@ def margin_partials(*, mooring, radius, draft, pitch_static, pitch_rms, tension_
                     tension_rms, free_surface_rms, concrete_mass, concrete_height,
                     displacement_mass, pitch_sigma=K.DYNAMIC_PITCH_SIGMA,
                     static_pitch_classes=("slack",)) -> dict:
-    """Partials of :func:`fowt_mdo.physics.criteria.margins` (its default limits):
+    """Partials of :func:`fowt_mdo.physics.criteria.smooth_margins` (its default limits):
     ``{(margin, input): (n,)}``, inputs named as its arguments (``tension_static_0`` for
-    the windward line, ``_1`` the leeward; ``c55`` for ``c55_hydro``). The static pitch
-    enters as ``|theta|``: its partial is taken with ``sign(theta)`` (0 at 0)."""
+    the windward line, ``_1`` the leeward; ``c55`` for ``c55_hydro``). Every margin is
+    smooth (the pitch's two signs are two margins), so these are its derivatives, no sign
+    function anywhere; the margins of ``|pitch|`` take those of their active side."""
     r, d, th = (np.asarray(v, float) for v in (radius, draft, pitch_static))
-    sgn, ath = np.sign(th), np.abs(th)
     lim_dyn, lim_stat = np.radians(K.MAX_DYNAMIC_PITCH_DEG), np.radians(K.MAX_STATIC_PITCH_DEG)
     bl, sf, ts = K.LINE_BREAKING_LOAD, K.LINE_SAFETY_FACTOR, K.TENSION_SIGMA
     fs = np.asarray(free_surface_rms, float)
@@ -144,20 +144,21 @@ def margin_partials(*, mooring, radius, draft, pitch_static, pitch_rms, tension_
     out = {("towing_stability", "c55"): one / K.TOWING_C55_MIN,
            ("operating_stability", "c55"): one / K.OPERATING_C55_MIN,
            ("operating_stability", "c55_mooring"): one / K.OPERATING_C55_MIN,
-           ("dynamic_pitch", "pitch_static"): -sgn / lim_dyn,
-           ("dynamic_pitch", "pitch_rms"): -pitch_sigma * one / lim_dyn,
-           ("slamming", "draft"): (r * ath + K.SLAMMING_SIGMA * fs) / d**2,
-           ("slamming", "radius"): -ath / d,
-           ("slamming", "pitch_static"): -r * sgn / d,
-           ("slamming", "free_surface_rms"): -K.SLAMMING_SIGMA * one / d,
            ("concrete_mass", "concrete_mass"): 1.0 / md,
            ("concrete_mass", "displacement_mass"): -mc / md**2,
            ("ballast_height", "draft"): np.asarray(concrete_height, float) / d**2,
            ("ballast_height", "concrete_height"): -1.0 / d,
            ("volume_min", "volume"): one / K.VOLUME_MIN,
            ("volume_max", "volume"): -one / K.VOLUME_MAX}
-    if mooring in static_pitch_classes:
-        out["static_pitch", "pitch_static"] = -sgn / lim_stat
+    for side, sgn in (("up", 1.0), ("down", -1.0)):  # the margin of s = sgn * theta
+        out[f"dynamic_pitch_{side}", "pitch_static"] = -sgn * one / lim_dyn
+        out[f"dynamic_pitch_{side}", "pitch_rms"] = -pitch_sigma * one / lim_dyn
+        out[f"slamming_{side}", "draft"] = (r * sgn * th + K.SLAMMING_SIGMA * fs) / d**2
+        out[f"slamming_{side}", "radius"] = -sgn * th / d
+        out[f"slamming_{side}", "pitch_static"] = -r * sgn / d
+        out[f"slamming_{side}", "free_surface_rms"] = -K.SLAMMING_SIGMA * one / d
+        if mooring in static_pitch_classes:
+            out[f"static_pitch_{side}", "pitch_static"] = -sgn * one / lim_stat
     for j, side in enumerate(("windward", "leeward")):
         out[f"{side}_tension", f"tension_static_{j}"] = -sf * one / bl
         out[f"{side}_tension", f"tension_rms_{j}"] = -sf * ts * one / bl

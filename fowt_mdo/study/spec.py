@@ -187,21 +187,10 @@ class Study:
         """
         from fowt_mdo.optimise import mpi as driver_mpi
         from fowt_mdo.optimise.nsga2 import NSGA2Driver
-        from fowt_mdo.study.model import build_problem
 
         # under mpirun each rank evaluates its share of a population in one model run
         num_designs = -(-self.pop_size // driver_mpi.world_size()) if self.batch else 1
-        options = dict(self.criteria)
-        if "static_pitch_classes" in options:
-            options["static_pitch_classes"] = tuple(options["static_pitch_classes"])
-        if "pitch_sigma" in options:
-            options["pitch_sigma"] = float(options["pitch_sigma"])
-        options.update(self.physics_options)
-        prob = build_problem(mooring=self.mooring, num_designs=num_designs,
-                             omega=None if self.omega is None else np.asarray(self.omega),
-                             hydro_backend=self.hydro_backend, spectrum=self.spectrum,
-                             tp=self.tp, physics=self.physics, wind_speed=float(self.wind_speed),
-                             **options)
+        prob = self.build_model(num_designs)
         model = prob.model
         model.add_design_var("radius", lower=self.radius[0], upper=self.radius[1])
         model.add_design_var("draft", lower=self.draft[0], upper=self.draft[1])
@@ -216,9 +205,27 @@ class Study:
                                   seed=self.seed, num_designs=num_designs)
         return prob
 
+    def build_model(self, num_designs: int):
+        """The OpenMDAO problem of ``num_designs`` designs with this study's model and no
+        driver, variables or responses (:meth:`build` adds NSGA-II's; a gradient driver its
+        own, :mod:`fowt_mdo.study.gradient`)."""
+        from fowt_mdo.study.model import build_problem
+
+        options = dict(self.criteria)
+        if "static_pitch_classes" in options:
+            options["static_pitch_classes"] = tuple(options["static_pitch_classes"])
+        if "pitch_sigma" in options:
+            options["pitch_sigma"] = float(options["pitch_sigma"])
+        options.update(self.physics_options)
+        return build_problem(mooring=self.mooring, num_designs=num_designs,
+                             omega=None if self.omega is None else np.asarray(self.omega),
+                             hydro_backend=self.hydro_backend, spectrum=self.spectrum,
+                             tp=self.tp, physics=self.physics, wind_speed=float(self.wind_speed),
+                             **options)
+
     def set_fixed_inputs(self, prob) -> None:
         """Set depth, sea state and line angle on a problem that has been set up."""
-        n = prob.driver.options["num_designs"]
+        n = prob.model.options["num_designs"]
         prob.set_val("water_depth", np.full(n, self.water_depth))
         prob.set_val("hs", np.full(n, self.hs))
         prob.set_val("line_angle", np.full(n, self.line_angle_deg))
