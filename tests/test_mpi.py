@@ -167,3 +167,50 @@ def test_a_sweep_refused_on_rank_0_releases_the_workers(tmp_path):
     assert len(errors) == 1 and "already holds a sweep" in errors[0], proc.stderr
     assert "Traceback" not in proc.stderr
     assert (run_dir / "record.h5").read_bytes() == b"not touched"
+
+
+TINY_STUDY = '''
+from fowt_mdo.cli import run
+from fowt_mdo.study.campaign import ThesisStudy
+
+study = ThesisStudy("tiny", cases=(("slack", 200.0, 6.0), ("tlp", 60.0, 6.0)), pop_size=4,
+                    generations=2, workers=1, radii=(10.0,), n_volumes=2, seed=3,
+                    physics_options={"wall_wave": "incident"})
+
+if __name__ == "__main__":
+    run(study)
+'''
+
+
+@needs_mpi
+def test_thesis_study_over_two_ranks_gives_the_one_process_study(tmp_path):
+    """``mpirun -n 2 run_problem thesis_study.py``: the tasks spread over both ranks (each
+    ran some), and the study's tables (counts, hypervolumes, named designs, physics
+    change) and every task's record are those of the one-process study; rank 0 alone
+    printed the counts. Then a second start into the same folder is refused by rank 0 in
+    one line (exit 2) and the job ends (rank 1 released)."""
+    script = tmp_path / "tiny_study.py"
+    script.write_text(TINY_STUDY)
+    one_dir, two_dir = tmp_path / "one", tmp_path / "two"
+    env = {key: value for key, value in os.environ.items() if key != "OPENMDAO_USE_MPI"}
+    one = subprocess.run([str(RUN_PROBLEM), str(script), "--run-dir", str(one_dir)],
+                         capture_output=True, text=True, timeout=300, check=False, env=env)
+    assert one.returncode == 0, one.stderr
+    proc = _mpirun(script, "--run-dir", two_dir)
+    assert proc.returncode == 0, proc.stderr
+    for name in ("counts.csv", "hypervolume.csv", "thesis_comparison.csv",
+                 "best/thesis_comparison.csv", "physics_change.csv", "figures_of_merit.csv"):
+        assert (two_dir / name).read_text() == (one_dir / name).read_text(), name
+    records = sorted(p.relative_to(one_dir) for p in one_dir.rglob("record.h5"))
+    assert len(records) == 8  # 2 cases x (sweep, NSGA-II) x 2 physics
+    for rel in records:
+        for a, b in zip(real_runs.comparable(read_run(one_dir / rel)),
+                        real_runs.comparable(read_run(two_dir / rel))):
+            pd.testing.assert_frame_equal(a, b)
+    ranks = {t["rank"] for t in json.loads((two_dir / "timing.json").read_text())["tasks"]}
+    assert ranks == {0, 1}
+    assert proc.stdout.count("thesis study done") == 1
+    again = _mpirun(script, "--run-dir", two_dir, timeout=120)
+    assert again.returncode == 2
+    errors = [ln for ln in again.stderr.splitlines() if "error:" in ln]
+    assert len(errors) == 1 and "already holds results of this study" in errors[0], again.stderr

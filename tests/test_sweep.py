@@ -41,6 +41,30 @@ def test_non_dominated_matches_brute_force(seed):
     np.testing.assert_array_equal(non_dominated(f, mask), brute_force_front(f, mask))
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_pareto_archive_of_a_stream_is_the_front_of_the_whole(seed):
+    """The sweep's incremental archive, fed batch by batch (ties, exact duplicates across
+    batches, non-finite and unacceptable rows, batches with nothing acceptable), holds the
+    brute-force front of all the rows, with the counts."""
+    from fowt_mdo.optimise.pareto import ParetoArchive
+
+    rng = np.random.default_rng(seed)
+    n = 400
+    f = rng.random((n, 3))
+    f[:, 1] = np.round(f[:, 1], 1)
+    f[rng.integers(0, n, 20)] = f[rng.integers(0, n, 20)]  # duplicates, across batches too
+    f[rng.integers(0, n, 5), 2] = np.nan
+    ok = rng.random(n) < 0.7
+    ok[100:140] = False                                      # a batch with nothing acceptable
+    archive = ParetoArchive(3)
+    for start in range(0, n, 40):
+        archive.add(np.arange(start, min(start + 40, n)), f[start:start + 40], ok[start:start + 40])
+    expected = np.flatnonzero(brute_force_front(f, ok & np.isfinite(f).all(1)))
+    np.testing.assert_array_equal(archive.ids, expected)
+    np.testing.assert_array_equal(archive.objectives, f[expected])
+    assert archive.n_seen == n and archive.n_acceptable == int((ok & np.isfinite(f).all(1)).sum())
+
+
 def test_non_dominated_ignores_non_finite_and_empty():
     f = np.array([[1.0, 1.0, 1.0], [np.nan, 0.0, 0.0], [2.0, 0.5, 2.0]])
     np.testing.assert_array_equal(non_dominated(f), [True, False, True])

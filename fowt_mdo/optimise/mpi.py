@@ -35,6 +35,7 @@ machine). Rank 0 stops the workers when its driver's run ends, and at exit in an
 from __future__ import annotations
 
 import atexit
+import contextlib
 import logging
 import time
 
@@ -47,15 +48,32 @@ _POLL_SECONDS = 2e-4
 #: a sweep's batches queued on each worker rank at once (one running, one waiting)
 AHEAD = 2
 _RANKS = None
+#: inside :func:`alone`: this process's runs ignore the other ranks
+_ALONE = False
 
 
 def world():
-    """``MPI.COMM_WORLD`` when running under ``mpirun`` with more than one rank, else None."""
+    """``MPI.COMM_WORLD`` when running under ``mpirun`` with more than one rank (and not
+    inside :func:`alone`), else None."""
     from openmdao.utils.mpi import MPI
 
-    if MPI is None or MPI.COMM_WORLD.size < 2:
+    if _ALONE or MPI is None or MPI.COMM_WORLD.size < 2:
         return None
     return MPI.COMM_WORLD
+
+
+@contextlib.contextmanager
+def alone():
+    """Runs made inside see no other rank: their drivers evaluate everything on this rank,
+    their models on ``MPI.COMM_SELF``. For work spread over the ranks a level above the
+    drivers, one whole run per rank (the thesis study's tasks,
+    :mod:`fowt_mdo.study.campaign_ranks`)."""
+    global _ALONE
+    before, _ALONE = _ALONE, True
+    try:
+        yield
+    finally:
+        _ALONE = before
 
 
 def world_size() -> int:
@@ -68,12 +86,12 @@ def model_comm():
     """Communicator of this process's copy of the model.
 
     ``MPI.COMM_SELF`` under ``mpirun`` (each rank runs its own model; OpenMDAO never
-    distributes it), else OpenMDAO's serial ``FakeComm``: with ``comm=None`` OpenMDAO
+    distributes it; inside :func:`alone` too), else OpenMDAO's serial ``FakeComm``: with ``comm=None`` OpenMDAO
     would import mpi4py, hence initialise MPI, in every process where it is installed.
     """
     from openmdao.utils.mpi import MPI, FakeComm
 
-    return FakeComm() if world() is None else MPI.COMM_SELF
+    return MPI.COMM_SELF if world() is not None or (_ALONE and MPI is not None) else FakeComm()
 
 
 def is_worker() -> bool:
@@ -121,7 +139,7 @@ class Ranks:
         runs = driver.evaluate_rows(x[parts[0]], ids[parts[0]], record=False) \
             if len(parts[0]) else []
         for rank in range(1, comm.size):
-            status, payload, cpu = _receive(comm, rank, _RESULT)
+            status, payload, cpu = receive(comm, rank, _RESULT)
             if status != "ok":
                 raise RuntimeError(f"MPI rank {rank} failed: {payload}")
             runs.extend(payload)
@@ -237,7 +255,7 @@ def serve(driver) -> None:
     comm = world()
     logger.debug("rank %d of %d: serving evaluations", comm.rank, comm.size)
     while True:
-        task = _receive(comm, 0, _TASK)
+        task = receive(comm, 0, _TASK)
         if task is None:
             return
         x, ids, generation = task
@@ -251,7 +269,7 @@ def serve(driver) -> None:
         comm.send((*reply, time.process_time() - cpu), dest=0, tag=_RESULT)
 
 
-def _receive(comm, source, tag):
+def receive(comm, source, tag):
     """``comm.recv`` that sleeps between probes instead of spinning a core."""
     while not comm.iprobe(source=source, tag=tag):
         time.sleep(_POLL_SECONDS)

@@ -103,3 +103,37 @@ def dominated_share(a, b) -> float:
     le = np.all(fb[None, :, :] <= fa[:, None, :], axis=2)
     lt = np.any(fb[None, :, :] < fa[:, None, :], axis=2)
     return float(np.mean(np.any(le & lt, axis=1)))
+
+
+class ParetoArchive:
+    """The non-dominated acceptable designs of a stream of batches, kept incrementally.
+
+    The first front of a union is the first front of (first front of one part) union (the
+    other part): a design dominated in a part stays dominated in the union, and
+    (:func:`non_dominated`) identical objectives do not dominate each other. So a sweep
+    keeps only its current front and the batch at hand, its memory bounded by the front and
+    the batch whatever the length of the grid, and its work per batch by their sizes (not
+    by every design seen so far). ``tests/test_sweep.py`` checks it against
+    :func:`non_dominated` of the whole stream.
+    """
+
+    def __init__(self, n_objectives: int):
+        self.ids = np.zeros(0, np.int64)
+        self.objectives = np.zeros((0, int(n_objectives)))
+        self.n_seen = 0
+        self.n_acceptable = 0
+
+    def add(self, ids, objectives, acceptable) -> None:
+        """Take a batch: case ``ids`` (k,), ``objectives`` (k, m), ``acceptable`` (k,)."""
+        ids = np.asarray(ids, np.int64).ravel()
+        f = np.asarray(objectives, float).reshape(len(ids), -1)
+        ok = np.asarray(acceptable, bool).ravel() & np.all(np.isfinite(f), axis=1)
+        self.n_seen += len(ids)
+        self.n_acceptable += int(ok.sum())
+        if not ok.any():
+            return
+        ids = np.concatenate([self.ids, ids[ok]])
+        f = np.concatenate([self.objectives, f[ok]])
+        keep = non_dominated(f)
+        order = np.argsort(ids[keep], kind="stable")
+        self.ids, self.objectives = ids[keep][order], f[keep][order]

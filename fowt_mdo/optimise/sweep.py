@@ -32,7 +32,7 @@ import numpy as np
 
 from fowt_mdo.optimise import mpi as driver_mpi
 from fowt_mdo.optimise.base import BatchedDriver, GenerationReport, Stopwatch
-from fowt_mdo.optimise.pareto import non_dominated
+from fowt_mdo.optimise.pareto import ParetoArchive
 from fowt_mdo.recorders.schema import bounds_violated
 
 
@@ -41,16 +41,18 @@ class SweepDriver(BatchedDriver):
 
     Options ``num_designs`` (designs per model run, the model's batch axis) and
     ``description`` (free text stored with the record's driver options). After
-    ``run_driver`` the attributes ``objectives`` (n, n_obj), ``acceptable`` (n,) and
-    ``pareto_ids`` (case ids of the acceptable non-dominated designs) hold the result.
+    ``run_driver`` the attributes ``archive`` (:class:`fowt_mdo.optimise.pareto.ParetoArchive`:
+    the front's case ids and objectives, the counts of designs and acceptable ones) and
+    ``pareto_ids`` (case ids of the acceptable non-dominated designs) hold the result. The
+    driver keeps no per-design array of outputs: its memory is bounded by the batch and the
+    front, not by the grid (the record holds every case).
     """
 
     optimization = False
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.objectives = np.zeros((0, 0))
-        self.acceptable = np.zeros(0, bool)
+        self.archive = ParetoArchive(0)
         self.pareto_ids = np.zeros(0, np.int64)
         self._designs = None
         self._ranks = None
@@ -88,8 +90,7 @@ class SweepDriver(BatchedDriver):
             driver_mpi.serve(self)
             return False
         n, nb = self.n_designs, self.options["num_designs"]
-        self.objectives = np.full((n, self.layout.width("f")), np.nan)
-        self.acceptable = np.zeros(n, bool)
+        self.archive = ParetoArchive(self.layout.width("f"))
         batches = [slice(s, min(s + nb, n)) for s in range(0, n, nb)]
         ids = np.arange(n, dtype=np.int64)
         clock = Stopwatch()
@@ -100,7 +101,7 @@ class SweepDriver(BatchedDriver):
                     if run.responses is not None:
                         self._keep(run)
                 self._notify(self._report(k, len(batches), rows.stop, clock))
-            return not self.acceptable.any()
+            return self.archive.n_acceptable == 0
 
         def done(k, runs, remote):
             self.case_context.generation = k + 1
@@ -118,7 +119,7 @@ class SweepDriver(BatchedDriver):
             self._ranks.evaluate_batches(self, x, ids, batches, done)
         finally:
             self._ranks.release()
-        return not self.acceptable.any()
+        return self.archive.n_acceptable == 0
 
     def _design_rows(self) -> np.ndarray:
         """The designs as ``(n, n_var)`` rows of the layout's design vector."""
@@ -134,7 +135,8 @@ class SweepDriver(BatchedDriver):
         return x
 
     def _keep(self, run) -> None:
-        """Objectives and acceptability of the designs of a run that did not raise."""
+        """The designs of a run that did not raise into the archive (objectives,
+        acceptability)."""
         nb = self.options["num_designs"]
         f = np.column_stack([run.responses["f"][k] for k in self._objs])
         ok = np.all(np.isfinite(f), axis=1)
@@ -143,18 +145,17 @@ class SweepDriver(BatchedDriver):
             bounds = {k: _per_design(meta[k], nb, val) for k in ("lower", "upper", "equals")
                       if meta[k] is not None}
             ok &= ~np.any(bounds_violated(val, bounds), axis=1)
-        self.objectives[run.ids], self.acceptable[run.ids] = f, ok
+        self.archive.add(run.ids, f, ok)
 
     def _report(self, batch, n_batches, n_done, clock) -> GenerationReport:
-        done = np.arange(n_done)
-        front = done[non_dominated(self.objectives[:n_done], self.acceptable[:n_done])]
-        self.pareto_ids = front.astype(np.int64)
+        self.pareto_ids = self.archive.ids.copy()
+        front = self.pareto_ids
         empty = {"case_id": np.zeros(0, np.int64), "rank": np.zeros(0, np.int64),
                  "crowding": np.zeros(0)}
         elapsed = clock.elapsed()
         return GenerationReport(
             generation=batch, n_generations=n_batches, n_eval=int(n_done),
-            n_acceptable=int(self.acceptable[:n_done].sum()), front_size=len(front),
+            n_acceptable=self.archive.n_acceptable, front_size=len(front),
             elapsed=elapsed, eta=clock.eta(elapsed, batch, n_batches), population=empty,
             pareto_ids=self.pareto_ids, checkpoint=b"", final=batch == n_batches)
 

@@ -316,9 +316,8 @@ def run_study(plan: ThesisStudy, run_dir, *, resume: bool = False) -> dict:
     run_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     progress = _Progress(sum(t[2] for t in todo), len(todo))
-    logger.info("thesis study: %d cases under %s physics, %d task(s) to run on %d "
-                "process(es)", len(plan.cases), " and ".join(plan.physics), len(todo),
-                min(plan.workers, max(1, len(todo))))
+    logger.info("thesis study: %d cases under %s physics, %d task(s) to run on %s",
+                len(plan.cases), " and ".join(plan.physics), len(todo), _where(plan, todo))
     timings = _run_tasks(plan, run_dir, todo, progress)
     seconds = time.perf_counter() - t0
     path = write_report(plan, run_dir, seconds=seconds, timings=timings)
@@ -327,9 +326,25 @@ def run_study(plan: ThesisStudy, run_dir, *, resume: bool = False) -> dict:
     return info
 
 
+def _where(plan: ThesisStudy, todo: list) -> str:
+    """What the tasks run on, for the log: processes, or MPI ranks."""
+    from fowt_mdo.optimise import mpi
+
+    if mpi.world_size() > 1:
+        return f"{mpi.world_size()} MPI ranks"
+    return f"{min(plan.workers, max(1, len(todo)))} process(es)"
+
+
 def _run_tasks(plan: ThesisStudy, run_dir: Path, todo: list, progress: _Progress) -> list:
-    """Every task of ``todo``: here one after the other, or on ``plan.workers`` processes;
-    a failed task stops the study (the tasks not started yet are cancelled)."""
+    """Every task of ``todo``: here one after the other, on ``plan.workers`` processes, or
+    under ``mpirun -n N`` over the N ranks (:mod:`fowt_mdo.study.campaign_ranks`); a failed
+    task stops the study (the tasks not started yet are cancelled)."""
+    from fowt_mdo.optimise import mpi
+
+    if mpi.world_size() > 1:
+        from fowt_mdo.study import campaign_ranks
+
+        return campaign_ranks.run_tasks(plan, run_dir, todo, progress, run_task)
     timings = []
     if plan.workers == 1 or len(todo) <= 1:
         for kind, case, _ in todo:

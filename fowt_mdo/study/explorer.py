@@ -168,11 +168,13 @@ def page_data(sources, *, title: str) -> dict:
     """The JSON the page reads: labels, views, filters and one entry per source."""
     from fowt_mdo.recorders import read_run
 
-    runs = [read_run(s.record) for s in sources]
-    sizes = [int(r.cases["acceptable"].sum()) - len(r.pareto) for r in runs]
-    bad = [len(r.cases) - int(r.cases["acceptable"].sum()) for r in runs]
-    entries = [_source(s, run, _share(BACKGROUND_MAX, sizes, k), _share(UNACCEPTABLE_MAX, bad, k))
-               for k, (s, run) in enumerate(zip(sources, runs))]
+    runs = [read_run(s.record, cases=False) for s in sources]
+    scans = [_scan(s.record, run) for s, run in zip(sources, runs)]
+    sizes = [scan["n_acceptable"] - len(run.pareto) for scan, run in zip(scans, runs)]
+    bad = [scan["n"] - scan["n_acceptable"] for scan in scans]
+    entries = [_source(s, run, scan, _share(BACKGROUND_MAX, sizes, k),
+                       _share(UNACCEPTABLE_MAX, bad, k))
+               for k, (s, run, scan) in enumerate(zip(sources, runs, scans))]
     labels = {**report._LABELS, "line_tension_t": "pretension per line [t]"}
     return {"title": title, "sources": entries, "quantities": list(QUANTITIES),
             "labels": {q: labels[q] for q in QUANTITIES}, "short": SHORT,
@@ -188,36 +190,61 @@ def _share(total: int, sizes: list, k: int) -> int:
     return int(np.ceil(total * sizes[k] / max(1, sum(sizes))))
 
 
-def _source(source: Source, run, n_background: int, n_unacceptable: int) -> dict:
-    from fowt_mdo.study.explorer_data import read_cards
+def _scan(record, run) -> dict:
+    """One pass over the record's slices (:func:`fowt_mdo.recorders.iter_cases`): the
+    cases counted, the page's columns of the acceptable designs off the front and of the
+    unacceptable ones (finite rows, ~80 bytes a design, not every output of every case),
+    and the tally of the reasons."""
+    from fowt_mdo.recorders import iter_cases
     from fowt_mdo.study.sweep import reason_tally
 
-    cases = run.cases
+    n, n_ok, off, unacceptable, tallies = 0, 0, [], [], []
+    for part in iter_cases(record):
+        n += len(part)
+        ok = part["acceptable"].to_numpy(bool)
+        n_ok += int(ok.sum())
+        off.append(_finite(part[ok & ~part.index.isin(run.pareto.index)]))
+        unacceptable.append(_finite(part[~ok]))
+        tallies.append(reason_tally(part["reason"]))
+    reasons = tallies[0] if len(tallies) == 1 else (
+        pd.concat(tallies).groupby(level=0, sort=False).sum()
+        .sort_values(ascending=False, kind="stable"))
+    return {"n": n, "n_acceptable": n_ok, "off": pd.concat(off), "reasons": reasons,
+            "unacceptable": pd.concat(unacceptable)}
+
+
+def _finite(cases: pd.DataFrame) -> pd.DataFrame:
+    """The page's report columns of ``cases``, rows with every value finite."""
+    table = report.report_table(cases)[list(QUANTITIES)]
+    return table[np.isfinite(table.to_numpy(float)).all(axis=1)]
+
+
+def _source(source: Source, run, scan: dict, n_background: int, n_unacceptable: int) -> dict:
+    from fowt_mdo.study.explorer_data import read_cards
+
     front = report.report_table(run.pareto)
     for col in _MARGINS + _FLAGS:
         front[col] = run.pareto[col] if col in run.pareto else np.nan
-    off = cases[cases["acceptable"] & ~cases.index.isin(run.pareto.index)]
-    unacceptable = cases[~cases["acceptable"]]
     spec = run.metadata["specification"]
     return {
         "label": source.label, "kind": kind_of(run.metadata),
         "case": source.case or run.metadata["problem"],
         "physics": source.physics or spec.get("physics", "thesis"),
         "mooring": spec.get("mooring", ""), "depth_m": spec.get("water_depth"),
-        "hs_m": spec.get("hs"), "n_cases": len(cases),
-        "n_acceptable": int(cases["acceptable"].sum()),
+        "hs_m": spec.get("hs"), "n_cases": scan["n"],
+        "n_acceptable": scan["n_acceptable"],
         "front": _columns(front.reset_index(), digits=None),
-        "background": _cloud(off, n_background), "n_background": len(off),
-        "unacceptable": _cloud(unacceptable, n_unacceptable), "n_unacceptable": len(unacceptable),
-        "reasons": reason_tally(cases["reason"]).head(6).to_dict() if front.empty else {},
+        "background": _cloud(scan["off"], n_background),
+        "n_background": scan["n_acceptable"] - len(run.pareto),
+        "unacceptable": _cloud(scan["unacceptable"], n_unacceptable),
+        "n_unacceptable": scan["n"] - scan["n_acceptable"],
+        "reasons": {k: int(v) for k, v in scan["reasons"].head(6).items()} if front.empty else {},
         "cards": _cards(read_cards(source.record)),
     }
 
 
-def _cloud(cases: pd.DataFrame, limit: int) -> dict:
-    """Report columns of a decimated set of designs (rounded): the faint background."""
-    table = report.report_table(cases)[list(QUANTITIES)]
-    table = table[np.isfinite(table.to_numpy(float)).all(axis=1)]
+def _cloud(table: pd.DataFrame, limit: int) -> dict:
+    """A decimated set of designs (:func:`_finite` rows, rounded): the faint background."""
     keep = decimate(table[[report.ACC, report.DISP, report.TENSION]].to_numpy(float), limit)
     return _columns(table.iloc[keep].reset_index(), digits=DIGITS)
 

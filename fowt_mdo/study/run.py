@@ -257,7 +257,7 @@ def sweep(study, run_dir=None, *, radii=None, n_volumes=None) -> int:
     finally:
         mpi.release_workers()  # a refusal before the sweep ran must not leave them waiting
     print(summary_line(summary))
-    print(format_table(report_table(read_run(run_dir / SWEEP_RECORD).pareto)))
+    print(format_table(report_table(read_run(run_dir / SWEEP_RECORD, cases=False).pareto)))
     print(f"record, summary.json, pareto.csv{page} and plots in {run_dir}")
     return 0
 
@@ -274,19 +274,25 @@ def campaign(plan, run_dir=None, *, resume: bool = False) -> int:
     ``run_dir`` (default ``runs/<name>/``), then its counts on the terminal."""
     import pandas as pd
 
-    from fowt_mdo.study.campaign import run_study
+    from fowt_mdo.optimise import mpi
+    from fowt_mdo.study import campaign_ranks
+    from fowt_mdo.study.campaign import run_study, run_task
     from fowt_mdo.study.campaign_cases import task_folder
     from fowt_mdo.study.report import markdown
 
+    if mpi.is_worker():  # mpirun ranks > 0 run the tasks rank 0 hands out, write no report
+        return campaign_ranks.serve(plan, run_task)
     run_dir = Path("runs") / plan.name if run_dir is None else Path(run_dir)
-    if resume and not any(task_folder(run_dir, kind, case).exists()
-                          for kind, case, _ in plan.tasks() if case is not None):
-        raise UsageError(f"--resume: {run_dir} holds no run of this study to continue; start "
-                         "it without --resume, or give the right --run-dir")
     try:
+        if resume and not any(task_folder(run_dir, kind, case).exists()
+                              for kind, case, _ in plan.tasks() if case is not None):
+            raise UsageError(f"--resume: {run_dir} holds no run of this study to continue; "
+                             "start it without --resume, or give the right --run-dir")
         info = run_study(plan, run_dir, resume=resume)
     except FileExistsError as err:
         raise UsageError(str(err)) from None
+    finally:
+        campaign_ranks.release()  # a refusal before the tasks ran must not leave them waiting
     from fowt_mdo.study.explorer import write_study_explorer
 
     try:

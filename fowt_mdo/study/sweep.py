@@ -29,10 +29,11 @@ import logging
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from fowt_mdo.constants import TONNE, G
-from fowt_mdo.optimise.pareto import non_dominated
+from fowt_mdo.optimise.pareto import ParetoArchive
 from fowt_mdo.physics.hydrostatics import CONVENTIONS
 from fowt_mdo.study.evaluate import BATCH_SIZE
 from fowt_mdo.study.grid import N_VOLUMES, thesis_grid
@@ -92,7 +93,10 @@ class ConventionTap:
 
     def __init__(self, prob, convention: str):
         self.prob, self.convention = prob, convention
-        self.case_ids, self.acceptable, self.reasons = [], [], []
+        # compact per case (a 10^6-design sweep: ~13 bytes a case): case ids, acceptability
+        # and the code of the reason in the table of distinct reasons
+        self.case_ids, self.acceptable, self.codes = [], [], []
+        self.reasons = {}
 
     def absorb(self, run) -> None:
         """Take what the tap of the rank that made ``run`` found for its designs."""
@@ -101,9 +105,10 @@ class ConventionTap:
             self._add(run.ids, *value)
 
     def _add(self, case_ids, acceptable, reasons) -> None:
-        self.case_ids.extend(int(i) for i in case_ids)
-        self.acceptable.extend(bool(v) for v in acceptable)
-        self.reasons.extend(reasons)
+        self.case_ids.append(np.asarray(case_ids, np.int64).ravel())
+        self.acceptable.append(np.asarray(acceptable, bool).ravel())
+        self.codes.append(np.array([self.reasons.setdefault(r, len(self.reasons))
+                                    for r in reasons], np.int32))
 
     def __call__(self, case_ids):
         from fowt_mdo.study.spec import FLAGS, MARGINS, classify
@@ -126,8 +131,14 @@ class ConventionTap:
 
     def table(self) -> pd.DataFrame:
         """``case_id`` index; ``acceptable`` and ``reason`` under :attr:`convention`."""
-        return pd.DataFrame({"acceptable": self.acceptable, "reason": self.reasons},
-                            index=pd.Index(self.case_ids, name="case_id"))
+        def joined(parts, dtype):
+            return np.concatenate(parts) if parts else np.zeros(0, dtype)
+
+        text = np.array(list(self.reasons), dtype=object)
+        codes = joined(self.codes, np.int32)
+        return pd.DataFrame({"acceptable": joined(self.acceptable, bool),
+                             "reason": text[codes] if len(text) else np.zeros(0, object)},
+                            index=pd.Index(joined(self.case_ids, np.int64), name="case_id"))
 
 
 def evaluate_grid(study, grid, record, *, batch_size=BATCH_SIZE, listener=None) -> pd.DataFrame:
@@ -238,16 +249,20 @@ def run_sweep(study, run_dir, *, radii=None, n_volumes: int = N_VOLUMES,
     return write_outputs(study, run_dir, other, grid=grid_info, seconds=seconds)
 
 
-def by_convention(run, other: pd.DataFrame, study) -> pd.DataFrame:
-    """Per case: acceptable and Pareto-optimal under each stability convention.
+def by_convention(cases: pd.DataFrame, other: pd.DataFrame, study, fronts: dict) -> pd.DataFrame:
+    """Per case of ``cases``: acceptable and Pareto-optimal under each stability convention.
 
     Parameters
     ----------
-    run : fowt_mdo.recorders.RunRecord
-        The sweep's record (the study's convention).
+    cases : pandas.DataFrame
+        Cases of the sweep's record (the study's convention): all, or a slice of them
+        (:func:`fowt_mdo.recorders.iter_cases`).
     other : pandas.DataFrame
         :meth:`ConventionTap.table` of the other convention.
     study : fowt_mdo.study.spec.Study
+    fronts : dict
+        Convention -> case ids of the acceptable non-dominated designs of the whole sweep
+        under it (:func:`_fronts`).
 
     Returns
     -------
@@ -255,10 +270,6 @@ def by_convention(run, other: pd.DataFrame, study) -> pd.DataFrame:
         ``case_id`` index; ``acceptable_<c>``, ``pareto_<c>`` for both conventions and
         ``reason_<other>``.
     """
-    from fowt_mdo.study.spec import OBJECTIVES
-
-    cases = run.cases
-    objectives = cases[[name.split(".")[-1] for name in OBJECTIVES]].to_numpy(float)
     own = convention_of(study)
     alt = next(c for c in CONVENTIONS if c != own)
     other = other.reindex(cases.index)
@@ -266,37 +277,70 @@ def by_convention(run, other: pd.DataFrame, study) -> pd.DataFrame:
     out[f"acceptable_{own}"] = cases["acceptable"].to_numpy(bool)
     out[f"acceptable_{alt}"] = other["acceptable"].fillna(False).to_numpy(bool)
     for c in (own, alt):
-        out[f"pareto_{c}"] = non_dominated(objectives, out[f"acceptable_{c}"].to_numpy())
+        out[f"pareto_{c}"] = np.isin(cases.index.to_numpy(), fronts[c])
     out[f"reason_{alt}"] = other["reason"].fillna("model run failed").to_numpy(object)
     return out[[f"{k}_{c}" for c in CONVENTIONS for k in ("acceptable", "pareto")]
                + [f"reason_{alt}"]]
 
 
+def _fronts(record, other: pd.DataFrame, study) -> tuple:
+    """One pass over the record's slices: ``{convention: front case ids}`` (incremental
+    archives, :class:`fowt_mdo.optimise.pareto.ParetoArchive`), the designs and acceptable
+    counts per convention, and the acceptable designs' report table (for the panels)."""
+    from fowt_mdo.recorders import iter_cases
+    from fowt_mdo.study.report import report_table
+    from fowt_mdo.study.spec import OBJECTIVES
+
+    columns = [name.split(".")[-1] for name in OBJECTIVES]
+    own = convention_of(study)
+    archives = {c: ParetoArchive(len(columns)) for c in CONVENTIONS}
+    n, tables = 0, []
+    for part in iter_cases(record):
+        n += len(part)
+        f = part[columns].to_numpy(float)
+        ok = {own: part["acceptable"].to_numpy(bool)}
+        ok.update({c: other["acceptable"].reindex(part.index).fillna(False).to_numpy(bool)
+                   for c in CONVENTIONS if c != own})
+        for c in CONVENTIONS:
+            archives[c].add(part.index.to_numpy(), f, ok[c])
+        tables.append(report_table(part[part["acceptable"]]))
+    fronts = {c: a.ids for c, a in archives.items()}
+    counts = {c: {"acceptable": a.n_acceptable, "pareto": len(a.ids)} for c, a in archives.items()}
+    return fronts, n, counts, pd.concat(tables)
+
+
 def write_outputs(study, run_dir, other, *, grid=None, seconds=float("nan")) -> dict:
-    """Summary, tables and plots of a recorded sweep in ``run_dir``; return the summary."""
-    from fowt_mdo.recorders import read_run
+    """Summary, tables and plots of a recorded sweep in ``run_dir``; return the summary.
+
+    The record is read slice by slice (:func:`fowt_mdo.recorders.iter_cases`), twice: the
+    Pareto sets of both conventions by incremental archives, then ``conventions.csv``
+    written slice by slice; what is held whole is the Pareto set, the acceptable designs'
+    report table (for the panels) and the other convention's compact table, not every
+    case's outputs (a 10^6-design sweep: ``benchmarks/bench_sweep_scale.py``).
+    """
+    from fowt_mdo.recorders import iter_cases, read_run
     from fowt_mdo.study.report import plot_panels, report_table
 
     run_dir = Path(run_dir)
-    run = read_run(run_dir / RECORD)
-    conv = by_convention(run, other, study)
-    conv.to_csv(run_dir / "conventions.csv")
+    record = run_dir / RECORD
+    run = read_run(record, cases=False)
+    fronts, n_designs, counts, acceptable = _fronts(record, other, study)
+    with open(run_dir / "conventions.csv", "w", newline="") as out:
+        for i, part in enumerate(iter_cases(record)):
+            by_convention(part, other, study, fronts).to_csv(out, header=i == 0)
     own = convention_of(study)
-    recorded = set(run.pareto.index)
-    if recorded != set(conv.index[conv[f"pareto_{own}"]]):
+    if set(run.pareto.index) != set(fronts[own].tolist()):
         logger.warning("%s: the record's Pareto set differs from the recomputed one", study.name)
     report_table(run.pareto).to_csv(run_dir / "pareto.csv")
     title = f"{study.name}: sweep"
-    plot_panels(report_table(run.cases[run.cases["acceptable"]]),
-                run_dir / "acceptable_panels.png", title=f"{title}, acceptable")
+    plot_panels(acceptable, run_dir / "acceptable_panels.png", title=f"{title}, acceptable")
     plot_panels(report_table(run.pareto), run_dir / "pareto_panels.png",
                 title=f"{title}, Pareto-optimal")
     summary = {
         "problem": study.name, "mooring": study.mooring, "water_depth_m": study.water_depth,
-        "hs_m": study.hs, "stability_convention": own, "designs": int(len(run.cases)),
-        "acceptable": int(run.cases["acceptable"].sum()), "pareto": int(len(run.pareto)),
-        "by_convention": {c: {"acceptable": int(conv[f"acceptable_{c}"].sum()),
-                              "pareto": int(conv[f"pareto_{c}"].sum())} for c in CONVENTIONS},
+        "hs_m": study.hs, "stability_convention": own, "designs": int(n_designs),
+        "acceptable": counts[own]["acceptable"], "pareto": int(len(run.pareto)),
+        "by_convention": {c: counts[c] for c in CONVENTIONS},
         "grid": grid or {}, "seconds": round(float(seconds), 2), "record": RECORD,
     }
     (run_dir / SUMMARY).write_text(json.dumps(summary, indent=2) + "\n")
