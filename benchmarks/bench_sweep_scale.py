@@ -61,20 +61,20 @@ def _peaks(root: int, seen: dict) -> None:
             seen[pid] = max(seen.get(pid, 0), int(hwm.split()[0]))
 
 
-def run(cmd: list, env: dict) -> dict:
-    """Run ``cmd``; wall time and the peak RSS (MB) of each run_problem process."""
+def run(cmd: list, env: dict, log: Path) -> dict:
+    """Run ``cmd`` (its output to ``log``: a pipe nobody reads while polling would fill and
+    stop it); wall time and the peak RSS (MB) of each run_problem process."""
     t = time.perf_counter()
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
-    seen = {}
-    while proc.poll() is None:
-        _peaks(proc.pid, seen)
-        time.sleep(0.2)
-    out, err = proc.communicate()
+    with open(log, "w") as out:
+        proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, text=True)
+        seen = {}
+        while proc.poll() is None:
+            _peaks(proc.pid, seen)
+            time.sleep(0.2)
     if proc.returncode != 0:
-        raise SystemExit(f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n{err[-2000:]}")
-    return {"wall_s": time.perf_counter() - t, "peak_rss_mb": sorted(v / 1024 for v in seen.values()),
-            "stdout": out}
+        tail = log.read_text()[-2000:]
+        raise SystemExit(f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n{tail}")
+    return {"wall_s": time.perf_counter() - t, "peak_rss_mb": sorted(v / 1024 for v in seen.values())}
 
 
 def sweep_facts(run_dir: Path) -> dict:
@@ -126,7 +126,8 @@ def main(argv=None) -> int:
     for name, prefix, run_env in plan:
         run_dir = base / name.replace(" ", "_")
         shutil.rmtree(run_dir, ignore_errors=True)
-        res = run([*prefix, args.problem, *sweep, "--run-dir", str(run_dir)], run_env)
+        res = run([*prefix, args.problem, *sweep, "--run-dir", str(run_dir)], run_env,
+                  base / f"{name.replace(' ', '_')}.out")
         f = facts[name] = sweep_facts(run_dir)
         rows.append(f"| {name} | {f['designs']} | {res['wall_s']:.0f} | {f['sweep_s']:.0f} | "
                     f"{f['designs'] / f['sweep_s']:.0f} | "

@@ -53,6 +53,9 @@ PAGE = "explorer.html"
 RECORD = "record.h5"
 #: the most faint points a page draws: acceptable designs off the front, unacceptable ones
 BACKGROUND_MAX, UNACCEPTABLE_MAX = 20000, 10000
+#: rows of a source held while its record is read, in multiples of those limits
+#: (:func:`_bounded`)
+HELD = 5
 #: significant digits of the background's values and the cards' curves
 DIGITS = 5
 #: filters of the page: objectives and design variables (report columns)
@@ -203,14 +206,27 @@ def _scan(record, run) -> dict:
         n += len(part)
         ok = part["acceptable"].to_numpy(bool)
         n_ok += int(ok.sum())
-        off.append(_finite(part[ok & ~part.index.isin(run.pareto.index)]))
-        unacceptable.append(_finite(part[~ok]))
+        off = _bounded(off + [_finite(part[ok & ~part.index.isin(run.pareto.index)])],
+                       BACKGROUND_MAX)
+        unacceptable = _bounded(unacceptable + [_finite(part[~ok])], UNACCEPTABLE_MAX)
         tallies.append(reason_tally(part["reason"]))
     reasons = tallies[0] if len(tallies) == 1 else (
         pd.concat(tallies).groupby(level=0, sort=False).sum()
         .sort_values(ascending=False, kind="stable"))
     return {"n": n, "n_acceptable": n_ok, "off": pd.concat(off), "reasons": reasons,
             "unacceptable": pd.concat(unacceptable)}
+
+
+def _bounded(tables: list, limit: int) -> list:
+    """``tables`` as they are while they hold at most ``HELD`` x ``limit`` rows; past that,
+    decimated (:func:`decimate`) to ``limit`` rows: the page draws at most ``limit`` of a
+    source, so a record of any size is read with bounded memory. A run of fewer rows (every
+    NSGA-II run, the thesis's sweeps) is never decimated here: its page is as before."""
+    if sum(len(t) for t in tables) <= HELD * limit:
+        return tables
+    table = pd.concat(tables)
+    keep = decimate(table[[report.ACC, report.DISP, report.TENSION]].to_numpy(float), limit)
+    return [table.iloc[keep]]
 
 
 def _finite(cases: pd.DataFrame) -> pd.DataFrame:

@@ -27,8 +27,8 @@ figures); the cards then show them, and say that the check has not run until it 
 
 Why in the record and not beside it: the page is rebuilt from ``record.h5`` alone
 (``run_problem X --explorer``), and a record copied elsewhere keeps its cards. The group
-is written by :func:`fowt_mdo.recorders.write_group` (copy-on-write, one atomic rename, the
-recorder's own mechanism) after the run's last commit, under the run folder's lock; it
+is written by :func:`fowt_mdo.recorders.write_group` (journaled in place, the recorder's own
+mechanism: the old group or the whole new one, never a part) after the run's last commit, under the run folder's lock; it
 names the front it describes (``case_id``) and the record's case count, so a resumed run
 that moved the front writes it again, and a run that did not finds it current and leaves
 the file alone (:func:`is_current`). A record without it (older ones) still gives a page,
@@ -175,7 +175,7 @@ def is_current(group, run) -> bool:
     if group is None or group["attrs"].get("version") != VERSION:
         return False
     ids = group["arrays"]["case_id"]
-    return (group["attrs"].get("n_cases") == len(run.cases)
+    return (group["attrs"].get("n_cases") == int(run.metadata["n_cases"])
             and sorted(int(i) for i in ids[ids >= 0]) == sorted(int(i) for i in run.pareto.index))
 
 
@@ -187,7 +187,7 @@ def record_card_data(record, study=None, *, fsync: bool = True) -> bool:
     from fowt_mdo.recorders import read_group, read_run, write_group
     from fowt_mdo.study.spec import Study, current_specification
 
-    run = read_run(record)
+    run = read_run(record, cases=False)  # the front and the metadata: not every case
     if is_current(read_group(record, GROUP), run):
         logger.debug("%s: the explorer's card data is current", record)
         return False
@@ -201,7 +201,7 @@ def record_card_data(record, study=None, *, fsync: bool = True) -> bool:
     cards = evaluate_cards(study, designs)
     ids = np.concatenate([run.pareto.index.to_numpy(np.int64), np.full(len(named), -1)])
     names = [""] * len(front) + list(named["case"])
-    attrs = {"version": VERSION, "n_cases": len(run.cases), "physics": study.physics,
+    attrs = {"version": VERSION, "n_cases": int(run.metadata["n_cases"]), "physics": study.physics,
              "mooring": study.mooring, "water_depth_m": study.water_depth, "hs_m": study.hs,
              "series": [list(s) for s in SERIES], "figures": list(FIGURES),
              "created": datetime.now(UTC).isoformat(timespec="seconds")}

@@ -12,8 +12,9 @@ Decisions:
 
 - Recorded in the run's own ``record.h5``, in the group ``/polish`` (one row per front
   design: its ``case_id``, the design SLSQP ended on, its objectives and checks), written
-  through :func:`fowt_mdo.recorders.write_group` after every design: copy-on-write, one
-  rename, so a killed polish leaves the record as it was before that design, and the next
+  through :func:`fowt_mdo.recorders.write_group` after every design: journaled in place
+  (its cost what it writes), so a killed polish leaves the record as it was before that
+  design or with it whole, and the next
   ``--polish`` skips the designs the group holds (it resumes). The NSGA-II core of the
   record is never touched; a resumed NSGA-II run carries the group along.
 - A design whose SLSQP does not converge is still kept if it is acceptable, within the
