@@ -73,6 +73,11 @@ def named_designs(study) -> pd.DataFrame:
     return table[keep].reset_index(drop=True)
 
 
+#: designs per model run of the card evaluation (a design's figures do not depend on the
+#: batch it shares)
+CARD_BATCH = 256
+
+
 def evaluate_cards(study, designs: pd.DataFrame) -> dict:
     """Card arrays (module docstring) of ``designs`` under ``study``'s model and sea state.
 
@@ -90,7 +95,9 @@ def evaluate_cards(study, designs: pd.DataFrame) -> dict:
     n = len(designs)
     if n == 0:
         return {}
-    prob = study.replace(pop_size=max(4, n), batch=True).build()
+    # at most CARD_BATCH designs a model run: the 1639-design front of a 10^6-design sweep
+    # in one run peaked at 1438 MB, in runs of 256 at 555 MB (benchmarks/results_scale.md)
+    prob = study.replace(pop_size=max(4, min(n, CARD_BATCH)), batch=True).build()
     prob.setup(check=False)
     prob.final_setup()
     study.set_fixed_inputs(prob)
