@@ -246,12 +246,24 @@ def recover(fd: int, *, fsync: bool = True) -> int:
     return end
 
 
+def _write_all(fd: int, data, offset: int) -> None:
+    """``os.pwrite`` of all of ``data`` at ``offset``: a short write (a file-size limit or a
+    full disk reached in the middle) is written on from where it stopped, and a write that
+    makes no progress is an OSError, never a silently torn page or trailer."""
+    view = memoryview(data)
+    while len(view):
+        n = os.pwrite(fd, view, offset)
+        if n <= 0:
+            raise OSError(errno.EIO, f"write made no progress at offset {offset}")
+        view, offset = view[n:], offset + n
+
+
 def _apply(fd: int, new_size: int, entries, *, fsync: bool, pause: float = 0.0) -> None:
     """Step 3: copy the journal's pages over the committed file, then cut the journal off."""
     for i, (start, data) in enumerate(entries):
         if pause and i == len(entries) // 2:
             time.sleep(pause)  # test hook: the file is half overwritten
-        os.pwrite(fd, data, start)
+        _write_all(fd, data, start)
     if fsync:
         os.fsync(fd)
     os.ftruncate(fd, new_size)
@@ -283,8 +295,8 @@ def _commit(fd: int, overlay: _Overlay, committed: int, *, fsync: bool) -> None:
     trailer = TRAILER.pack(MAGIC, journal_at, len(body), _digest(body))
     try:
         if added:
-            os.pwrite(fd, added, added_start)                   # step 1
-        os.pwrite(fd, body + trailer, journal_at)              # step 2
+            _write_all(fd, added, added_start)                  # step 1
+        _write_all(fd, body + trailer, journal_at)             # step 2
         if fsync:
             os.fsync(fd)
     except BaseException:
